@@ -1,0 +1,166 @@
+"""Reading plans in any common form, and writing outputs atomically (never half-written)."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InvalidImageError
+
+#: refuse images above this many pixels (decompression bombs); 16 MP plans are well inside
+MAX_PIXELS = 120_000_000
+
+
+def load_image(source, *, max_pixels: int = MAX_PIXELS) -> np.ndarray:
+    """Return a plan as an (H, W, 3) uint8 RGB array.
+
+    Parameters
+    ----------
+    source : str, Path, ndarray or PIL.Image.Image
+        A file path; an (H, W) or (H, W, 1|3|4) array of uint8, uint16, bool or float in [0, 1]
+        (arrays are taken as RGB, not BGR); or a PIL image of any mode.
+
+    Raises
+    ------
+    InvalidImageError
+        When the file is missing, not an image, truncated, too large, or the array has a bad shape.
+
+    Examples
+    --------
+    >>> load_image(np.zeros((4, 5), np.uint8)).shape
+    (4, 5, 3)
+    """
+    from PIL import Image
+
+    if isinstance(source, (str, os.PathLike)):
+        return _load_file(Path(source), max_pixels)
+    if isinstance(source, Image.Image):
+        return _from_pil(source, "PIL image", max_pixels)
+    if isinstance(source, np.ndarray):
+        return _from_array(source)
+    raise InvalidImageError(f"expected an image path, ndarray or PIL image, got {type(source).__name__}")
+
+
+def _load_file(path: Path, max_pixels: int) -> np.ndarray:
+    from PIL import Image
+
+    if not path.is_file():
+        raise InvalidImageError(f"{path}: no such image file")
+    Image.MAX_IMAGE_PIXELS = None  # we apply our own limit below, before decoding
+    try:
+        with Image.open(path) as img:
+            return _from_pil(img, str(path), max_pixels)
+    except InvalidImageError:
+        raise
+    except (OSError, SyntaxError, ValueError) as exc:  # PIL's errors for unreadable/truncated files
+        raise InvalidImageError(f"{path}: not a readable image ({exc})") from None
+
+
+def _from_pil(img, what: str, max_pixels: int) -> np.ndarray:
+    w, h = img.size
+    if w * h > max_pixels:
+        raise InvalidImageError(f"{what}: {w}x{h} px is above the limit of {max_pixels} pixels")
+    if w == 0 or h == 0:
+        raise InvalidImageError(f"{what}: empty image ({w}x{h})")
+    img.load()
+    if img.mode in ("I;16", "I;16B", "I;16L", "I"):
+        arr = np.asarray(img).astype(np.float64)
+        peak = 65535.0 if arr.max(initial=0) > 255 else 255.0
+        return _gray_to_rgb((arr / peak * 255).round().astype(np.uint8))
+    if img.mode in ("RGBA", "LA", "P", "PA"):
+        img = img.convert("RGBA")
+        arr = np.asarray(img)
+        return _composite_on_white(arr)
+    return np.ascontiguousarray(np.asarray(img.convert("RGB")))
+
+
+def _from_array(arr: np.ndarray) -> np.ndarray:
+    if arr.ndim == 3 and arr.shape[2] == 1:
+        arr = arr[:, :, 0]
+    if arr.ndim not in (2, 3) or (arr.ndim == 3 and arr.shape[2] not in (3, 4)):
+        raise InvalidImageError(f"expected an (H, W), (H, W, 3) or (H, W, 4) array, got shape {arr.shape}")
+    if arr.shape[0] == 0 or arr.shape[1] == 0:
+        raise InvalidImageError(f"empty image array of shape {arr.shape}")
+    arr = _to_uint8(arr)
+    if arr.ndim == 2:
+        return _gray_to_rgb(arr)
+    if arr.shape[2] == 4:
+        return _composite_on_white(arr)
+    return np.ascontiguousarray(arr)
+
+
+def _to_uint8(arr: np.ndarray) -> np.ndarray:
+    if arr.dtype == np.uint8:
+        return arr
+    if arr.dtype == bool:
+        return arr.astype(np.uint8) * 255
+    if arr.dtype == np.uint16:
+        return (arr.astype(np.float64) / 65535 * 255).round().astype(np.uint8)
+    if np.issubdtype(arr.dtype, np.floating):
+        if not np.isfinite(arr).all():
+            raise InvalidImageError("image array holds NaN or infinite values")
+        return (np.clip(arr, 0, 1) * 255).round().astype(np.uint8)
+    raise InvalidImageError(f"expected a uint8, uint16, bool or float image array, got dtype {arr.dtype}")
+
+
+def _gray_to_rgb(gray: np.ndarray) -> np.ndarray:
+    return np.repeat(gray[:, :, None], 3, axis=2)
+
+
+def _composite_on_white(rgba: np.ndarray) -> np.ndarray:
+    """Transparent paper is white paper."""
+    alpha = rgba[:, :, 3:4].astype(np.float32) / 255
+    rgb = rgba[:, :, :3].astype(np.float32) * alpha + 255 * (1 - alpha)
+    return rgb.round().astype(np.uint8)
+
+
+def write_atomic(path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file, so a failure leaves no partial file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def encode_png(array: np.ndarray) -> bytes:
+    """PNG bytes of an (H, W) uint8 or (H, W, 3) uint8 RGB array; deterministic for equal input."""
+    import cv2
+
+    arr = np.asarray(array)
+    if arr.dtype != np.uint8 or arr.ndim not in (2, 3):
+        raise InvalidImageError(f"expected an (H, W) or (H, W, 3) uint8 array, got {arr.dtype} {arr.shape}")
+    if arr.ndim == 3:
+        arr = cv2.cvtColor(arr, cv2.COLOR_RGB2BGR)
+    ok, buf = cv2.imencode(".png", arr)
+    if not ok:
+        raise InvalidImageError("PNG encoding failed")
+    return buf.tobytes()
+
+
+def save_png(path, array: np.ndarray) -> None:
+    """Write an array as PNG, atomically."""
+    write_atomic(path, encode_png(array))
+
+
+def load_mask(path) -> np.ndarray:
+    """Read a single-channel label PNG as an (H, W) uint8 array, unchanged values."""
+    import cv2
+
+    path = Path(path)
+    if not path.is_file():
+        raise InvalidImageError(f"{path}: no such mask file")
+    arr = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    if arr is None:
+        raise InvalidImageError(f"{path}: not a readable image")
+    if arr.ndim == 3:
+        arr = arr[:, :, 0]
+    return arr.astype(np.uint8)

@@ -1,0 +1,63 @@
+import numpy as np
+import pytest
+from PIL import Image
+
+from floortopo import InvalidImageError
+from floortopo.imageio import load_image, save_png
+
+
+@pytest.mark.parametrize("mode", ["RGB", "L", "RGBA", "P", "I;16", "1", "LA", "CMYK"])
+def test_every_common_mode_becomes_rgb(tmp_path, mode):
+    rgb = np.zeros((20, 30, 3), np.uint8)
+    rgb[5:15, 10:20] = 255
+    img = Image.fromarray(rgb).convert(mode if mode != "I;16" else "L")
+    if mode == "I;16":
+        img = Image.fromarray((np.asarray(img).astype(np.uint16) * 257))
+    path = tmp_path / ("x.tif" if mode in ("CMYK", "I;16") else "x.png")
+    img.save(path)
+    out = load_image(path)
+    assert out.shape == (20, 30, 3) and out.dtype == np.uint8
+    assert out[10, 15].min() > 200 and out[0, 0].max() < 60
+
+
+def test_transparent_paper_is_white():
+    rgba = np.zeros((4, 4, 4), np.uint8)
+    assert (load_image(rgba) == 255).all()
+
+
+def test_arrays_and_pil_accepted():
+    assert load_image(np.ones((3, 4), bool)).shape == (3, 4, 3)
+    assert load_image(np.full((3, 4, 3), 0.5)).max() == 128
+    assert load_image(Image.new("L", (5, 2))).shape == (2, 5, 3)
+
+
+@pytest.mark.parametrize("arr", [np.zeros((2, 3, 5), np.uint8), np.zeros((0, 3), np.uint8),
+                                 np.zeros((2, 2, 2, 2), np.uint8), np.zeros((3, 3), np.complex64)])
+def test_bad_arrays(arr):
+    with pytest.raises(InvalidImageError):
+        load_image(arr)
+
+
+def test_bad_files(tmp_path):
+    (tmp_path / "text.png").write_text("hello")
+    Image.new("RGB", (64, 64)).save(tmp_path / "ok.png")
+    data = (tmp_path / "ok.png").read_bytes()
+    (tmp_path / "cut.png").write_bytes(data[: len(data) // 2])
+    (tmp_path / "empty.png").write_bytes(b"")
+    for name, msg in [("absent.png", "no such"), ("text.png", "not a readable"), ("cut.png", "not a readable"),
+                      ("empty.png", "not a readable")]:
+        with pytest.raises(InvalidImageError, match=msg):
+            load_image(tmp_path / name)
+
+
+def test_decompression_bomb_refused_before_decoding(tmp_path):
+    Image.new("L", (3000, 3000)).save(tmp_path / "big.png")
+    with pytest.raises(InvalidImageError, match="above the limit"):
+        load_image(tmp_path / "big.png", max_pixels=1_000_000)
+
+
+def test_save_png_round_trip(tmp_path):
+    arr = np.random.default_rng(0).integers(0, 255, (7, 9, 3), dtype=np.uint8)
+    save_png(tmp_path / "a.png", arr)
+    assert (load_image(tmp_path / "a.png") == arr).all()
+    assert [p.name for p in tmp_path.iterdir()] == ["a.png"]
