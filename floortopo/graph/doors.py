@@ -1,0 +1,52 @@
+"""Stage 3: door regions and the spaces they join, by seeding from each door's boundary."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class DoorRegion:
+    centre: tuple  # (x, y)
+    width: float  # px, the long side of the region
+    rooms: tuple  # room labels it joins (two for a door, one for an exterior opening)
+    kind: str  # "door" or "opening"
+    type: str | None = None  # for openings: "window" or "entrance"
+
+
+def find_doors(door: np.ndarray, window: np.ndarray, rooms: np.ndarray, outside: np.ndarray, *,
+               ring: int = 2, min_contact: int = 2) -> list[DoorRegion]:
+    """Each opening region's boundary pixels look up the room labels next to it.
+
+    A region touching two rooms is a door between the two with most contact; one touching a
+    room and the outside is an exterior opening (window if segmented as one, else entrance).
+    Regions touching a single room or none join nothing and are dropped.
+    """
+    import cv2
+
+    out = []
+    kernel = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
+    for mask, is_window in ((door, False), (window, True)):
+        n, labels, stats, cents = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
+        for i in range(1, n):
+            x, y, w, h, _ = stats[i]
+            pad = ring + 1
+            y0, x0 = max(0, y - pad), max(0, x - pad)
+            region = labels[y0:y + h + pad, x0:x + w + pad] == i
+            grown = cv2.dilate(region.astype(np.uint8), kernel, iterations=ring) > 0
+            edge = grown & ~region
+            touched = rooms[y0:y + h + pad, x0:x + w + pad][edge]
+            ids, counts = np.unique(touched[touched > 0], return_counts=True)
+            ids = ids[counts >= min_contact][np.argsort(-counts[counts >= min_contact])]
+            outdoors = outside[y0:y + h + pad, x0:x + w + pad][edge].sum() >= min_contact
+            pts = np.argwhere(region)[:, ::-1].astype(np.float32)
+            (_, _), (a, b), _ = cv2.minAreaRect(pts) if len(pts) >= 3 else ((0, 0), (w, h), 0)
+            centre = (float(cents[i][0]), float(cents[i][1]))
+            width = float(max(a, b, 1.0))
+            if len(ids) >= 2:
+                out.append(DoorRegion(centre, width, (int(ids[0]), int(ids[1])), "door"))
+            elif len(ids) == 1 and outdoors:
+                out.append(DoorRegion(centre, width, (int(ids[0]),), "opening", "window" if is_window else "entrance"))
+    return out

@@ -1,0 +1,78 @@
+"""Stage 1: from a class map to clean wall, door and free-space masks (the paper's dilation/erosion)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..classes import DOOR, WALL, WINDOW
+from ..errors import InvalidImageError
+
+
+@dataclass(frozen=True)
+class Masks:
+    wall: np.ndarray  # (H, W) bool
+    door: np.ndarray  # (H, W) bool, doors and openings
+    window: np.ndarray  # (H, W) bool, openings a segmenter called windows
+    free: np.ndarray  # (H, W) bool, neither wall nor opening
+    thickness: float  # measured wall thickness, px
+
+
+def check_class_map(classes) -> np.ndarray:
+    arr = np.asarray(classes)
+    if arr.ndim != 2 or arr.size == 0:
+        raise InvalidImageError(f"expected an (H, W) class map, got shape {arr.shape}")
+    if not np.issubdtype(arr.dtype, np.integer) or arr.min() < 0 or arr.max() > WINDOW:
+        raise InvalidImageError(f"class map values must be integers 0..{WINDOW}, got {arr.dtype} in "
+                                f"[{arr.min()}, {arr.max()}]")
+    return arr
+
+
+def wall_thickness(wall: np.ndarray) -> float:
+    """Median stroke width of the walls (twice the distance-transform ridge), at least 1 px."""
+    import cv2
+
+    if not wall.any():
+        return 1.0
+    dist = cv2.distanceTransform(wall.astype(np.uint8), cv2.DIST_L2, 5)
+    ridge = dist[(dist > 0) & (dist >= cv2.dilate(dist, np.ones((3, 3), np.uint8)) - 1e-3)]
+    return float(max(1.0, 2 * np.median(ridge))) if ridge.size else 1.0
+
+
+def denoise(classes, *, close_fraction: float = 0.5, min_door_fraction: float = 1.0) -> Masks:
+    """Seal hairline cracks in walls and drop door specks, with sizes relative to the wall thickness.
+
+    Parameters
+    ----------
+    classes : (H, W) ndarray of int — 0 background, 1 wall, 2 door, 3 window
+    close_fraction : float
+        Closing kernel for the barrier (wall and openings), as a fraction of the wall thickness.
+    min_door_fraction : float
+        Door regions smaller than ``(min_door_fraction * thickness) ** 2`` px are dropped.
+    """
+    import cv2
+
+    classes = check_class_map(classes)
+    wall = classes == WALL
+    door = classes == DOOR
+    window = classes == WINDOW
+    t = wall_thickness(wall)
+    k = max(1, int(round(t * close_fraction))) | 1
+    barrier = wall | door | window
+    sealed = cv2.morphologyEx(barrier.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((k, k), np.uint8)) > 0
+    wall = wall | (sealed & ~barrier)
+    min_area = (min_door_fraction * t) ** 2
+    door = _drop_small(door, min_area)
+    window = _drop_small(window, min_area)
+    free = ~(wall | door | window)
+    return Masks(wall, door, window, free, t)
+
+
+def _drop_small(mask: np.ndarray, min_area: float) -> np.ndarray:
+    import cv2
+
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
+    keep = stats[:, cv2.CC_STAT_AREA] >= min_area
+    keep[0] = False
+    return keep[labels]

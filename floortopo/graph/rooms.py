@@ -1,0 +1,65 @@
+"""Stage 2 (Algorithm 1): enclosed free-space regions by 4-connected labelling."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Region:
+    label: int
+    area: int
+    centre: tuple  # (x, y) contour centre, moved inside the region when the centre falls outside
+    polygon: list  # [[x, y], ...] simplified outer contour
+    bbox: tuple  # (x, y, w, h)
+
+
+def label_rooms(free: np.ndarray, *, min_area: float = 100.0, simplify: float = 1.5):
+    """Label enclosed free space; the outside (regions touching the image border) is label 0.
+
+    Returns ``(labels, regions)``: (H, W) int32 labels 1..n (0 = wall, door, outside or speck) and a
+    list of :class:`Region`. Uses ``cv2.connectedComponentsWithStats`` (4-connectivity, as the paper:
+    8-connectivity leaks through diagonal wall gaps), never a per-pixel Python loop.
+    """
+    import cv2
+
+    free = np.asarray(free, bool)
+    n, labels, stats, cents = cv2.connectedComponentsWithStats(free.astype(np.uint8), connectivity=4,
+                                                               ltype=cv2.CV_32S)
+    border = np.zeros(n, bool)
+    for edge in (labels[0], labels[-1], labels[:, 0], labels[:, -1]):
+        border[np.unique(edge)] = True
+    keep = (~border) & (stats[:, cv2.CC_STAT_AREA] >= min_area)
+    keep[0] = False
+    new_ids = np.zeros(n, np.int32)
+    new_ids[keep] = np.arange(1, keep.sum() + 1)
+    relabelled = new_ids[labels]
+    regions = []
+    for old in np.flatnonzero(keep):
+        x, y, w, h, area = stats[old]
+        crop = (labels[y:y + h, x:x + w] == old).astype(np.uint8)
+        contours, _ = cv2.findContours(crop, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+        contour = max(contours, key=cv2.contourArea)
+        poly = cv2.approxPolyDP(contour, simplify, True)[:, 0, :] + [x, y]
+        cx, cy = cents[old]
+        if not crop[min(h - 1, max(0, int(cy) - y)), min(w - 1, max(0, int(cx) - x))]:
+            dist = cv2.distanceTransform(crop, cv2.DIST_L2, 3)
+            py, px = np.unravel_index(np.argmax(dist), dist.shape)
+            cx, cy = float(px + x), float(py + y)
+        regions.append(Region(int(new_ids[old]), int(area), (float(cx), float(cy)),
+                              poly.astype(float).tolist(), (int(x), int(y), int(w), int(h))))
+    return relabelled, regions
+
+
+def exterior_mask(free: np.ndarray) -> np.ndarray:
+    """Free space connected to the image border: the outside of the building."""
+    import cv2
+
+    n, labels = cv2.connectedComponents(np.asarray(free, np.uint8), connectivity=4)
+    border = np.zeros(n, bool)
+    for edge in (labels[0], labels[-1], labels[:, 0], labels[:, -1]):
+        border[np.unique(edge)] = True
+    border[0] = False
+    return border[labels]

@@ -1,0 +1,94 @@
+"""Stage 7: room names from OCR text (the paper's semantic matching), and what is not a name."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+_NUM = r"\d+(?:[.,]\d+)?"
+_FEET = r"\d+\s*['’]\s*(?:\d+\s*(?:\"|''|”)?)?"
+DIMENSION = re.compile(
+    rf"^\s*(?:{_NUM}\s*(?:m|mm|cm|ft)?\s*[x×X*]\s*{_NUM}\s*(?:m|mm|cm|ft)?|{_FEET}\s*[x×X*]\s*{_FEET})\s*\.?$")
+AREA = re.compile(rf"^\s*{_NUM}\s*(?:m2|m²|sq\.?\s*ft|sqft|sf|sq\.?\s*m|ft2|ft²)\s*$", re.I)
+ROOM_NUMBER = re.compile(r"^\s*[A-Z]?\d{2,5}[A-Z]?\s*$")
+MEASURE = re.compile(rf"^\s*{_NUM}\s*(?:m|mm|cm)?\s*$")
+CORRIDOR_WORDS = re.compile(r"\b(corridor|hall|hallway|passage|walkway|circulation)\b", re.I)
+
+
+def text_role(text: str) -> str:
+    """``"dimension"``, ``"area"``, ``"number"``, ``"measure"`` or ``"name"``.
+
+    Examples
+    --------
+    >>> [text_role(t) for t in ("4.50 x 2.08m", "14'9\\" x 6'10\\"", "120 sq ft", "2504A", "Ward 3")]
+    ['dimension', 'dimension', 'area', 'number', 'name']
+    """
+    if DIMENSION.match(text):
+        return "dimension"
+    if AREA.match(text):
+        return "area"
+    if ROOM_NUMBER.match(text):
+        return "number"
+    if MEASURE.match(text):
+        return "measure"
+    return "name"
+
+
+def room_texts(texts, rooms: np.ndarray, *, search: int = 4) -> dict:
+    """Texts grouped by the room label under their centre: ``{label: [TextBox, ...]}``."""
+    h, w = rooms.shape
+    out: dict = {}
+    for t in texts:
+        x, y = (int(round(v)) for v in t.centre)
+        if not (0 <= x < w and 0 <= y < h):
+            continue
+        label = rooms[y, x]
+        if label == 0:  # centre on a stroke of the wall or of the text itself: look around
+            patch = rooms[max(0, y - search):y + search + 1, max(0, x - search):x + search + 1]
+            vals = patch[patch > 0]
+            label = np.bincount(vals).argmax() if vals.size else 0
+        if label:
+            out.setdefault(int(label), []).append(t)
+    return out
+
+
+def name_of(boxes) -> tuple[str | None, str | None, tuple | None]:
+    """(name, number, centre of the name lines) from the texts of one room.
+
+    Name lines are joined top to bottom when they stack (multi-line names); dimension and area
+    strings are never names; a room number alone names the room.
+    """
+    names = [b for b in boxes if text_role(b.text) == "name"]
+    numbers = [b for b in boxes if text_role(b.text) == "number"]
+    number = numbers[0].text.strip() if numbers else None
+    if not names:
+        if number:
+            return number, number, numbers[0].centre
+        return None, None, None
+    names.sort(key=lambda b: b.bounds[1])
+    block = _main_block(names)
+    text = " ".join(" ".join(b.text.split()) for b in block)
+    xs = [v for b in block for v in (b.bounds[0], b.bounds[2])]
+    ys = [v for b in block for v in (b.bounds[1], b.bounds[3])]
+    return text, number, ((min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2)
+
+
+def _main_block(names: list) -> list:
+    """The largest group of vertically stacked, horizontally overlapping lines."""
+    groups: list[list] = []
+    for b in names:
+        x0, y0, x1, y1 = b.bounds
+        for g in groups:
+            gx0, _, gx1, gy1 = g[-1].bounds
+            height = max(y1 - y0, g[-1].bounds[3] - g[-1].bounds[1])
+            if y0 - gy1 < 0.8 * height and min(x1, gx1) - max(x0, gx0) > 0:
+                g.append(b)
+                break
+        else:
+            groups.append([b])
+    return max(groups, key=lambda g: sum((b.bounds[3] - b.bounds[1]) * (b.bounds[2] - b.bounds[0]) for b in g))
+
+
+def is_corridor_name(name: str | None) -> bool:
+    return bool(name) and bool(CORRIDOR_WORDS.search(name))

@@ -1,0 +1,278 @@
+"""Stage 5: corridor intersections from the corridor's skeleton (junctions, corners, dead ends)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class SkeletonGraph:
+    """Nodes are (x, y) points; edges are (a, b, length_px, polyline [[x, y], ...])."""
+
+    nodes: list = field(default_factory=list)
+    edges: list = field(default_factory=list)
+    width: float = 0.0  # corridor width the graph was pruned with
+
+    def degree(self, i: int) -> int:
+        return sum((a == i) + (b == i) for a, b, _, _ in self.edges)
+
+
+def corridor_width(mask: np.ndarray, skeleton: np.ndarray | None = None) -> float:
+    """Median width of a corridor: twice the distance to its walls along its skeleton."""
+    import cv2
+
+    dist = cv2.distanceTransform(mask.astype(np.uint8), cv2.DIST_L2, 5)
+    if skeleton is None:
+        from skimage.morphology import skeletonize
+
+        skeleton = skeletonize(mask)
+    values = dist[skeleton]
+    return float(2 * np.median(values)) if values.size else 0.0
+
+
+def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle: float = 40.0) -> SkeletonGraph:
+    """Skeletonise a corridor region and reduce it to a graph of intersections.
+
+    Spurs shorter than the corridor width are pruned (the forks a skeleton grows into corners),
+    chains are split where they turn by more than ``corner_angle`` degrees, and nodes closer than
+    the width are merged.
+
+    Parameters
+    ----------
+    mask : (H, W) ndarray of bool — one corridor region
+    width : float, optional — corridor width in px; measured when not given
+    """
+    from skimage.morphology import skeletonize
+
+    mask = np.asarray(mask, bool)
+    if not mask.any():
+        return SkeletonGraph()
+    ys, xs = np.nonzero(mask)
+    y0, x0 = max(0, ys.min() - 1), max(0, xs.min() - 1)
+    crop = mask[y0:ys.max() + 2, x0:xs.max() + 2]
+    skel = skeletonize(crop)
+    w = float(width) if width else corridor_width(crop, skel)
+    nodes, edges = _trace(skel)
+    graph = SkeletonGraph(nodes, edges, w)
+    _prune(graph, w)
+    _split_corners(graph, corner_angle, w)
+    _merge_close(graph, w)
+    graph.nodes = [(x + x0, y + y0) for x, y in graph.nodes]
+    graph.edges = [(a, b, length, [[px + x0, py + y0] for px, py in poly]) for a, b, length, poly in graph.edges]
+    return graph
+
+
+def _neighbours(skel: np.ndarray) -> np.ndarray:
+    import cv2
+
+    k = np.ones((3, 3), np.float32)
+    k[1, 1] = 0
+    return cv2.filter2D(skel.astype(np.float32), -1, k, borderType=cv2.BORDER_CONSTANT).astype(np.int32) * skel
+
+
+def _trace(skel: np.ndarray):
+    """Node clusters (pixels with other than two neighbours) and the pixel chains between them."""
+    import cv2
+
+    deg = _neighbours(skel)
+    node_px = skel & (deg != 2)
+    n_nodes, node_lab = cv2.connectedComponents(node_px.astype(np.uint8), connectivity=8)
+    nodes = []
+    for i in range(1, n_nodes):
+        ys, xs = np.nonzero(node_lab == i)
+        nodes.append((float(xs.mean()), float(ys.mean())))
+    chain_px = skel & (deg == 2)
+    n_chain, chain_lab = cv2.connectedComponents(chain_px.astype(np.uint8), connectivity=8)
+    h, w = skel.shape
+    edges = []
+    for c in range(1, n_chain):
+        pts = np.argwhere(chain_lab == c)
+        ends = _chain_ends(pts, node_lab, h, w)
+        path = _order(pts)
+        if len(ends) == 0:  # a closed ring with no junction: anchor it on one of its pixels
+            nodes.append((float(path[0][1]), float(path[0][0])))
+            k = len(nodes) - 1
+            edges.append((k, k, _length(path), [[p[1], p[0]] for p in path]))
+            continue
+        a = ends[0] - 1
+        b = ends[-1] - 1 if len(ends) > 1 else a
+        if len(ends) > 1:  # orient the path from node a to node b
+            if np.hypot(*(np.array(nodes[a])[::-1] - path[0])) > np.hypot(*(np.array(nodes[a])[::-1] - path[-1])):
+                path = path[::-1]
+        poly = [list(nodes[a])] + [[float(p[1]), float(p[0])] for p in path] + [list(nodes[b])]
+        edges.append((a, b, _polyline_length(poly), poly))
+    # node clusters touching each other directly, with no chain between
+    for i in range(len(nodes[:n_nodes - 1])):
+        ring = cv2.dilate((node_lab == i + 1).astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
+        for j in np.unique(node_lab[ring]):
+            if j > i + 1:
+                edges.append((i, int(j) - 1, float(np.hypot(*np.subtract(nodes[i], nodes[j - 1]))),
+                              [list(nodes[i]), list(nodes[j - 1])]))
+    return nodes, edges
+
+
+def _chain_ends(pts: np.ndarray, node_lab: np.ndarray, h: int, w: int) -> list[int]:
+    found = []
+    for y, x in pts:
+        for dy in (-1, 0, 1):
+            for dx in (-1, 0, 1):
+                yy, xx = y + dy, x + dx
+                if 0 <= yy < h and 0 <= xx < w and node_lab[yy, xx] and node_lab[yy, xx] not in found:
+                    found.append(int(node_lab[yy, xx]))
+    return found
+
+
+def _order(pts: np.ndarray) -> list:
+    """Walk a chain of 8-connected pixels from one end to the other."""
+    remaining = {tuple(p) for p in pts}
+    counts = {p: sum((p[0] + dy, p[1] + dx) in remaining for dy in (-1, 0, 1) for dx in (-1, 0, 1)
+                     if dy or dx) for p in remaining}
+    start = min(remaining, key=lambda p: (counts[p], p))
+    path = [start]
+    remaining.discard(start)
+    while remaining:
+        y, x = path[-1]
+        nxt = [(y + dy, x + dx) for dy, dx in ((-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1))
+               if (y + dy, x + dx) in remaining]
+        if not nxt:
+            break
+        path.append(nxt[0])
+        remaining.discard(nxt[0])
+    return [np.array(p, float) for p in path]
+
+
+def _length(path) -> float:
+    return _polyline_length([[p[1], p[0]] for p in path])
+
+
+def _polyline_length(poly) -> float:
+    arr = np.asarray(poly, float)
+    return float(np.hypot(*np.diff(arr, axis=0).T).sum()) if len(arr) > 1 else 0.0
+
+
+def _prune(g: SkeletonGraph, width: float) -> None:
+    """Drop spurs shorter than the corridor width, then join chains through degree-2 nodes."""
+    changed = True
+    while changed:
+        changed = False
+        for k, (a, b, length, _) in enumerate(g.edges):
+            if a == b or length >= width:
+                continue
+            da, db = g.degree(a), g.degree(b)
+            if (da == 1 and db >= 3) or (db == 1 and da >= 3):
+                del g.edges[k]
+                changed = True
+                break
+        if not changed:
+            changed = _join_degree_two(g)
+    _drop_unused_nodes(g)
+
+
+def _join_degree_two(g: SkeletonGraph) -> bool:
+    for i in range(len(g.nodes)):
+        touching = [k for k, e in enumerate(g.edges) if i in e[:2] and e[0] != e[1]]
+        if len(touching) == 2 and g.degree(i) == 2:
+            (a1, b1, l1, p1), (a2, b2, l2, p2) = g.edges[touching[0]], g.edges[touching[1]]
+            p1 = p1 if b1 == i else p1[::-1]
+            p2 = p2 if a2 == i else p2[::-1]
+            start = a1 if b1 == i else b1
+            end = b2 if a2 == i else a2
+            for k in sorted(touching, reverse=True):
+                del g.edges[k]
+            g.edges.append((start, end, l1 + l2, p1 + p2[1:]))
+            return True
+    return False
+
+
+def _drop_unused_nodes(g: SkeletonGraph) -> None:
+    used = sorted({n for e in g.edges for n in e[:2]})
+    if not used and g.nodes:  # a short blob: keep its centre as the one node
+        cx, cy = np.mean(g.nodes, axis=0)
+        g.nodes = [(float(cx), float(cy))]
+        return
+    remap = {old: new for new, old in enumerate(used)}
+    g.nodes = [g.nodes[i] for i in used]
+    g.edges = [(remap[a], remap[b], l, p) for a, b, l, p in g.edges]
+
+
+def _split_corners(g: SkeletonGraph, angle: float, width: float) -> None:
+    """Insert a corner node where a chain turns sharply (Douglas-Peucker vertices)."""
+    import cv2
+
+    new_edges = []
+    for a, b, length, poly in g.edges:
+        pts = np.asarray(poly, np.float32)
+        if len(pts) < 3:
+            new_edges.append((a, b, length, poly))
+            continue
+        simple = cv2.approxPolyDP(pts.reshape(-1, 1, 2), max(2.0, 0.25 * width), False)[:, 0, :]
+        cuts = []
+        for k in range(1, len(simple) - 1):
+            v1, v2 = simple[k] - simple[k - 1], simple[k + 1] - simple[k]
+            turn = np.degrees(np.arccos(np.clip(np.dot(v1, v2) / (np.linalg.norm(v1) * np.linalg.norm(v2) + 1e-9), -1, 1)))
+            if turn > angle:
+                cuts.append(int(np.argmin(np.hypot(*(pts - simple[k]).T))))
+        if not cuts:
+            new_edges.append((a, b, length, poly))
+            continue
+        prev_node, prev_cut = a, 0
+        for cut in cuts:
+            g.nodes.append((float(pts[cut][0]), float(pts[cut][1])))
+            k = len(g.nodes) - 1
+            piece = poly[prev_cut:cut + 1]
+            new_edges.append((prev_node, k, _polyline_length(piece), piece))
+            prev_node, prev_cut = k, cut
+        piece = poly[prev_cut:]
+        new_edges.append((prev_node, b, _polyline_length(piece), piece))
+    g.edges = new_edges
+
+
+def _merge_close(g: SkeletonGraph, width: float) -> None:
+    """Merge nodes joined by an edge shorter than the width, or closer than the width."""
+    while True:
+        pair = None
+        for k, (a, b, length, _) in enumerate(g.edges):
+            if a != b and length < width * 0.9:
+                pair = (a, b)
+                break
+        if pair is None:
+            for i in range(len(g.nodes)):
+                for j in range(i + 1, len(g.nodes)):
+                    if np.hypot(*np.subtract(g.nodes[i], g.nodes[j])) < width * 0.9:
+                        pair = (i, j)
+                        break
+                if pair:
+                    break
+        if pair is None:
+            break
+        a, b = pair
+        da, db = g.degree(a), g.degree(b)
+        # a junction keeps its place; otherwise meet in the middle
+        keep = g.nodes[a] if da > db else g.nodes[b] if db > da else tuple(np.mean([g.nodes[a], g.nodes[b]], axis=0))
+        g.nodes[a] = (float(keep[0]), float(keep[1]))
+        edges = []
+        for x, y, length, poly in g.edges:
+            x, y = (a if x == b else x), (a if y == b else y)
+            if x == y and length < width * 2:
+                continue  # the merged edge itself, or a tiny loop
+            edges.append((x, y, length, poly))
+        g.edges = edges
+        g.nodes[b] = None
+        used = [i for i, n in enumerate(g.nodes) if n is not None]
+        remap = {old: new for new, old in enumerate(used)}
+        g.nodes = [g.nodes[i] for i in used]
+        g.edges = [(remap[x], remap[y], l, p) for x, y, l, p in g.edges]
+    _dedupe_edges(g)
+
+
+def _dedupe_edges(g: SkeletonGraph) -> None:
+    seen, kept = set(), []
+    for a, b, length, poly in sorted(g.edges, key=lambda e: e[2]):
+        key = (min(a, b), max(a, b))
+        if key in seen or a == b:
+            continue
+        seen.add(key)
+        kept.append((a, b, length, poly))
+    g.edges = kept

@@ -1,0 +1,156 @@
+"""Composing the graph stages into a floortopo.map/1 map, with indoor, branch and trunk edges."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..mapschema import FloorMap
+from .corridors import is_corridor, region_shape
+from .doors import find_doors
+from .masks import denoise
+from .rooms import exterior_mask, label_rooms
+from .semantic import name_of, room_texts
+from .skeleton import corridor_graph
+
+
+@dataclass(frozen=True)
+class GraphOptions:
+    """Options of the graph stages (the ``[graph]`` table of a pipeline config)."""
+
+    close_fraction: float = 0.5  # wall-crack closing kernel, fraction of wall thickness
+    min_door_fraction: float = 1.0  # door specks below (fraction * thickness)^2 px are dropped
+    min_room_area: float = 100.0  # px; rooms below max(this, (room_fraction * thickness)^2) are specks
+    room_fraction: float = 3.0
+    min_elongation: float = 4.0  # corridor shape rule
+    min_doors: int = 3
+    corner_angle: float = 40.0  # degrees of turn that make a corridor corner
+    text_centres: bool = True  # a room's name position replaces its computed centre
+
+
+@dataclass
+class Topology:
+    map: FloorMap
+    rooms: np.ndarray  # (H, W) int32 region labels
+    timings: dict = field(default_factory=dict)
+
+
+def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOptions()) -> Topology:
+    """The topological semantic map of a class map (and the OCR texts of the same plan)."""
+    timings = {}
+    clock = time.perf_counter()
+
+    def lap(name):
+        nonlocal clock
+        now = time.perf_counter()
+        timings[name] = now - clock
+        clock = now
+
+    masks = denoise(classes, close_fraction=options.close_fraction, min_door_fraction=options.min_door_fraction)
+    lap("denoise")
+    min_area = max(options.min_room_area, (options.room_fraction * masks.thickness) ** 2)
+    labels, regions = label_rooms(masks.free, min_area=min_area)
+    outside = exterior_mask(masks.free)
+    lap("rooms")
+    doors = find_doors(masks.door, masks.window, labels, outside)
+    lap("doors")
+    by_room = room_texts(texts, labels)
+    named = {r.label: name_of(by_room.get(r.label, [])) for r in regions}
+    lap("names")
+    door_count = {}
+    for d in doors:
+        for r in d.rooms:
+            door_count[r] = door_count.get(r, 0) + 1
+    corridor_labels = set()
+    for r in regions:
+        x, y, w, h = r.bbox
+        shape = region_shape(labels[y:y + h, x:x + w] == r.label)
+        if is_corridor(named[r.label][0], shape, door_count.get(r.label, 0),
+                       min_elongation=options.min_elongation, min_doors=options.min_doors):
+            corridor_labels.add(r.label)
+    lap("corridors")
+    fmap = FloorMap(int(classes.shape[1]), int(classes.shape[0]))
+    ids = _space_nodes(fmap, regions, named, corridor_labels, options)
+    graphs = {}
+    for label in sorted(corridor_labels):
+        r = next(r for r in regions if r.label == label)
+        x, y, w, h = r.bbox
+        g = corridor_graph(labels[y:y + h, x:x + w] == label, corner_angle=options.corner_angle)
+        g.nodes = [(px + x, py + y) for px, py in g.nodes]
+        g.edges = [(a, b, length, [[px + x, py + y] for px, py in poly]) for a, b, length, poly in g.edges]
+        graphs[label] = g
+    lap("intersections")
+    inter_ids = _intersection_nodes(fmap, graphs)
+    _door_nodes(fmap, doors, ids, corridor_labels, graphs, inter_ids)
+    lap("edges")
+    return Topology(fmap, labels, timings)
+
+
+def _space_nodes(fmap, regions, named, corridor_labels, options) -> dict:
+    ids, counts = {}, {"room": 0, "corridor": 0}
+    for r in regions:
+        kind = "corridor" if r.label in corridor_labels else "room"
+        nid = f"{kind}:{counts[kind]}"
+        counts[kind] += 1
+        ids[r.label] = nid
+        name, number, at = named[r.label]
+        x, y = at if (at and options.text_centres) else r.centre
+        node = {"id": nid, "kind": kind, "x": round(float(x), 2), "y": round(float(y), 2), "name": name,
+                "polygon": [[round(float(px), 1), round(float(py), 1)] for px, py in r.polygon],
+                "area_px": r.area}
+        if number:
+            node["number"] = number
+        fmap.add_node(node)
+    return ids
+
+
+def _intersection_nodes(fmap, graphs) -> dict:
+    inter_ids, k = {}, 0
+    for label, g in graphs.items():
+        for i, (x, y) in enumerate(g.nodes):
+            nid = f"intersection:{k}"
+            k += 1
+            inter_ids[(label, i)] = nid
+            fmap.add_node({"id": nid, "kind": "intersection", "x": round(float(x), 2), "y": round(float(y), 2),
+                           "degree": g.degree(i), "corridor_width": round(g.width, 1)})
+        for a, b, length, _ in g.edges:
+            fmap.add_edge(inter_ids[(label, a)], inter_ids[(label, b)], "trunk", length)
+    return inter_ids
+
+
+def _door_nodes(fmap, doors, ids, corridor_labels, graphs, inter_ids) -> None:
+    counts = {"door": 0, "opening": 0}
+    for d in doors:
+        nid = f"{d.kind}:{counts[d.kind]}"
+        counts[d.kind] += 1
+        node = {"id": nid, "kind": d.kind, "x": round(d.centre[0], 2), "y": round(d.centre[1], 2),
+                "width": round(d.width, 1), "rooms": [ids[r] for r in d.rooms]}
+        if d.kind == "opening":
+            node["type"] = d.type
+        fmap.add_node(node)
+        if d.kind != "door":
+            continue
+        for r in d.rooms:
+            space = fmap.node(ids[r])
+            if space["kind"] == "room":
+                fmap.add_edge(ids[r], nid, "indoor", float(np.hypot(space["x"] - d.centre[0], space["y"] - d.centre[1])))
+            elif r in graphs:
+                for end in _nearest_intersections(graphs[r], d.centre):
+                    ex, ey = graphs[r].nodes[end]
+                    fmap.add_edge(nid, inter_ids[(r, end)], "branch", float(np.hypot(ex - d.centre[0], ey - d.centre[1])))
+
+
+def _nearest_intersections(g, point) -> list[int]:
+    """The two ends of the corridor chain nearest the door (one if the corridor has one node)."""
+    if not g.edges:
+        return [int(np.argmin([np.hypot(x - point[0], y - point[1]) for x, y in g.nodes]))] if g.nodes else []
+    p = np.asarray(point, float)
+
+    def dist(edge):
+        poly = np.asarray(edge[3], float)
+        return float(np.min(np.hypot(*(poly - p).T)))
+
+    a, b, _, _ = min(g.edges, key=dist)
+    return [a] if a == b else [a, b]

@@ -1,0 +1,103 @@
+"""The OCR backend interface, tiling of large plans, and the text box type."""
+
+from __future__ import annotations
+
+import inspect
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class TextBox:
+    """One line of text found on a plan; ``quad`` is its four corners in image pixels."""
+
+    text: str
+    quad: tuple  # ((x, y), ...) four corners
+    score: float
+
+    @property
+    def centre(self) -> tuple[float, float]:
+        q = np.asarray(self.quad, float)
+        return float(q[:, 0].mean()), float(q[:, 1].mean())
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        q = np.asarray(self.quad, float)
+        return float(q[:, 0].min()), float(q[:, 1].min()), float(q[:, 0].max()), float(q[:, 1].max())
+
+    def to_dict(self) -> dict:
+        return {"text": self.text, "quad": [list(map(float, p)) for p in self.quad], "score": round(self.score, 4)}
+
+
+class OcrBackend:
+    """Base class: subclasses implement ``_read(rgb) -> list[TextBox]`` on one tile.
+
+    ``read`` tiles plans larger than ``tile`` px with ``overlap`` so small text keeps its size
+    in pixels, and drops duplicates found twice in overlapping tiles.
+    """
+
+    name = "base"
+
+    def __init__(self, *, tile: int = 1600, overlap: int = 160, min_score: float = 0.5):
+        self.tile = tile
+        self.overlap = overlap
+        self.min_score = min_score
+
+    @classmethod
+    def param_names(cls) -> list[str]:
+        names = []
+        for klass in cls.__mro__:
+            if "__init__" in vars(klass):
+                sig = inspect.signature(klass.__init__)
+                names += [p.name for p in sig.parameters.values() if p.kind == p.KEYWORD_ONLY and p.name not in names]
+        return names
+
+    def read(self, image) -> list[TextBox]:
+        from ..imageio import load_image
+
+        rgb = load_image(image)
+        h, w = rgb.shape[:2]
+        boxes = []
+        for x0, y0 in _tile_origins(w, h, self.tile, self.overlap):
+            tile = rgb[y0:y0 + self.tile, x0:x0 + self.tile]
+            for b in self._read(np.ascontiguousarray(tile)):
+                if b.score >= self.min_score and b.text.strip():
+                    quad = tuple((float(x) + x0, float(y) + y0) for x, y in b.quad)
+                    boxes.append(TextBox(b.text.strip(), quad, b.score))
+        return _drop_duplicates(boxes)
+
+    def _read(self, rgb: np.ndarray) -> list[TextBox]:
+        raise NotImplementedError
+
+
+def _tile_origins(w: int, h: int, tile: int, overlap: int):
+    step = max(1, tile - overlap)
+    xs = list(range(0, max(1, w - overlap), step)) if w > tile else [0]
+    ys = list(range(0, max(1, h - overlap), step)) if h > tile else [0]
+    return [(x, y) for y in ys for x in xs]
+
+
+def _drop_duplicates(boxes: list[TextBox]) -> list[TextBox]:
+    """The same text read in two overlapping tiles: keep the higher-scoring box."""
+    kept: list[TextBox] = []
+    for b in sorted(boxes, key=lambda b: -b.score):
+        if not any(_overlap(b.bounds, k.bounds) > 0.5 for k in kept):
+            kept.append(b)
+    return kept
+
+
+def _overlap(a, b) -> float:
+    iw = max(0.0, min(a[2], b[2]) - max(a[0], b[0]))
+    ih = max(0.0, min(a[3], b[3]) - max(a[1], b[1]))
+    smaller = min((a[2] - a[0]) * (a[3] - a[1]), (b[2] - b[0]) * (b[3] - b[1])) or 1.0
+    return iw * ih / smaller
+
+
+class NoOcr(OcrBackend):
+    """Reads nothing: maps without room names (and corridors found by shape alone)."""
+
+    name = "none"
+
+    def read(self, image) -> list[TextBox]:
+        return []

@@ -1,0 +1,46 @@
+"""The overlay picture of a map (the paper's Fig. 6 look): rooms, doors, intersections and the
+three edge kinds in distinct colours, drawn over a faded plan."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .mapschema import FloorMap
+
+COLOURS = {  # RGB
+    "room": (40, 120, 230), "corridor": (150, 150, 150), "door": (230, 50, 50), "opening": (250, 160, 30),
+    "intersection": (30, 170, 60), "indoor": (40, 120, 230), "branch": (230, 50, 50), "trunk": (30, 170, 60),
+}
+
+
+def overlay(image: np.ndarray, fmap: FloorMap, *, rooms: np.ndarray | None = None) -> np.ndarray:
+    """An (H, W, 3) uint8 RGB picture of ``fmap`` over ``image``; ``rooms`` tints room regions."""
+    import cv2
+
+    out = (0.45 * image.astype(np.float32) + 0.55 * 255).astype(np.uint8)
+    if rooms is not None and rooms.max() > 0:
+        rng = np.random.default_rng(0)
+        palette = np.vstack([[255, 255, 255], rng.integers(150, 240, (int(rooms.max()), 3))]).astype(np.uint8)
+        tint = palette[rooms]
+        mask = rooms > 0
+        out[mask] = (0.5 * out[mask] + 0.5 * tint[mask]).astype(np.uint8)
+    scale = max(1.0, max(image.shape[:2]) / 1200)
+    lw = max(1, int(round(2 * scale)))
+    pos = {n["id"]: (n["x"], n["y"]) for n in fmap.nodes if "x" in n}
+    for e in fmap.edges:
+        if e["source"] in pos and e["target"] in pos:
+            p, q = (tuple(int(round(v)) for v in pos[k]) for k in (e["source"], e["target"]))
+            cv2.line(out, p, q, COLOURS[e["kind"]], lw, cv2.LINE_AA)
+    for n in fmap.nodes:
+        if "x" not in n:
+            continue
+        c = (int(round(n["x"])), int(round(n["y"])))
+        r = int(round({"room": 6, "corridor": 5, "door": 4, "opening": 3, "intersection": 5}[n["kind"]] * scale))
+        if n["kind"] == "intersection":
+            cv2.rectangle(out, (c[0] - r, c[1] - r), (c[0] + r, c[1] + r), COLOURS["intersection"], -1)
+        else:
+            cv2.circle(out, c, r, COLOURS[n["kind"]], -1, cv2.LINE_AA)
+        if n["kind"] in ("room", "corridor") and n.get("name"):
+            cv2.putText(out, n["name"][:24], (c[0] + r + 2, c[1] - r), cv2.FONT_HERSHEY_SIMPLEX, 0.4 * scale,
+                        (20, 20, 20), max(1, int(scale)), cv2.LINE_AA)
+    return out

@@ -1,0 +1,55 @@
+"""The segmenter interface: an RGB plan in, a class map of the same size out."""
+
+from __future__ import annotations
+
+import inspect
+
+import numpy as np
+
+from ..errors import ConfigError
+
+
+class Segmenter:
+    """Base class. Subclasses implement :meth:`_segment` on a validated (H, W, 3) uint8 RGB array.
+
+    Constructor arguments are stored untouched (scikit-learn style), so ``get_params`` can list
+    them from the signature and a benchmark can sweep them.
+    """
+
+    name = "base"
+    description = ""
+    weights = None  #: path of shipped weights, or None for a segmenter that needs none
+
+    def segment(self, image) -> np.ndarray:
+        """Return an (H, W) uint8 class map: 0 background, 1 wall, 2 door/opening, 3 window.
+
+        ``image`` is a path, an ndarray or a PIL image of any common mode.
+        """
+        from ..imageio import load_image
+
+        rgb = load_image(image)
+        out = self._segment(rgb)
+        if out.shape != rgb.shape[:2] or out.dtype != np.uint8:
+            raise RuntimeError(f"{self.name} returned {out.dtype} {out.shape} for a {rgb.shape[:2]} image")
+        return out
+
+    def _segment(self, rgb: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    @classmethod
+    def param_names(cls) -> list[str]:
+        sig = inspect.signature(cls.__init__)
+        return [p.name for p in sig.parameters.values() if p.name != "self" and p.kind == p.KEYWORD_ONLY]
+
+    def get_params(self) -> dict:
+        return {k: getattr(self, k) for k in self.param_names()}
+
+    def __repr__(self) -> str:
+        args = ", ".join(f"{k}={v!r}" for k, v in self.get_params().items())
+        return f"{type(self).__name__}({args})"
+
+
+def check_positive(owner: str, **values) -> None:
+    for key, value in values.items():
+        if value is not None and (not isinstance(value, (int, float)) or isinstance(value, bool) or value <= 0):
+            raise ConfigError(f"The {key!r} parameter of {owner} must be a positive number. Got {value!r} instead.")

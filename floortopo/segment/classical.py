@@ -1,0 +1,320 @@
+"""A segmenter with no weights: walls by ink thickness and length, doors and windows by wall gaps.
+
+Steps (each a function below):
+1. ``ink_mask``: dark-on-paper binarisation relative to the paper colour (tinted paper, pale room
+   fills and coloured walls all work), with wall bands drawn as two outlines filled in.
+2. ``wall_mask``: keep ink that is as thick as the measured wall thickness, or long and straight
+   (thin-line plans of public buildings); drop text, furniture, door leaves and arcs.
+3. ``bridge_gaps``: collinear wall ends facing each other across a gap of door/window size form an
+   opening band as thick as the wall; bands whose inside carries thin lines parallel to the wall
+   are windows, the rest doors (their swing arcs and leaves were removed with the non-walls).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..classes import DOOR, WALL, WINDOW
+from .base import Segmenter, check_positive
+
+
+class ClassicalSegmenter(Segmenter):
+    """Classical floor plan segmentation.
+
+    Parameters
+    ----------
+    max_gap : float, optional
+        Widest door or window gap to bridge, in px; default ``max(60, 9 * wall thickness)``.
+    wall_thickness : float, optional
+        Wall thickness in px; measured from the plan when not given.
+    min_wall_length : float
+        Thin ink shorter than this (px) is not a wall.
+    """
+
+    name = "classical"
+    description = "Classical CV segmenter (no weights)."
+
+    def __init__(self, *, max_gap: float | None = None, wall_thickness: float | None = None,
+                 min_wall_length: float = 40.0):
+        self.max_gap = max_gap
+        self.wall_thickness = wall_thickness
+        self.min_wall_length = min_wall_length
+
+    def _segment(self, rgb: np.ndarray) -> np.ndarray:
+        import cv2
+
+        check_positive("ClassicalSegmenter", max_gap=self.max_gap, wall_thickness=self.wall_thickness,
+                       min_wall_length=self.min_wall_length)
+        ink = ink_mask(rgb)
+        if ink.sum() < 20:
+            return np.zeros(rgb.shape[:2], np.uint8)
+        angle = skew_angle(ink)
+        if abs(angle) > 0.05:  # work on an axis-aligned plan, so wall gaps can be bridged along rows
+            ink = _rotate(ink.astype(np.uint8), angle, cv2.INTER_NEAREST) > 0
+        thickness = self.wall_thickness or measure_wall_thickness(ink)
+        walls = wall_mask(ink, thickness, min_length=self.min_wall_length)
+        windows = _between_walls(window_bands(ink, thickness), walls & ~window_bands(ink, thickness), thickness)
+        walls &= ~windows
+        max_gap = self.max_gap or max(80.0, 9 * thickness)
+        doors, gap_windows = bridge_gaps(walls | windows, ink, thickness, max_gap=max_gap)
+        out = np.zeros(rgb.shape[:2], np.uint8)
+        out[walls] = WALL
+        out[doors] = DOOR
+        out[windows | gap_windows] = WINDOW
+        if abs(angle) > 0.05:
+            out = _rotate(out, -angle, cv2.INTER_NEAREST)
+        return out
+
+
+def _rotate(img: np.ndarray, angle: float, flags) -> np.ndarray:
+    import cv2
+
+    h, w = img.shape[:2]
+    m = cv2.getRotationMatrix2D((w / 2, h / 2), angle, 1.0)
+    return cv2.warpAffine(img, m, (w, h), flags=flags, borderValue=0)
+
+
+def skew_angle(ink: np.ndarray, *, max_angle: float = 3.0, step: float = 0.1) -> float:
+    """Rotation (degrees, OpenCV's sign) that makes the plan's long lines axis-aligned.
+
+    Scores each candidate by how peaked the row and column ink profiles are (a projection
+    profile search on a downsampled copy).
+    """
+    import cv2
+
+    scale = min(1.0, 600 / max(ink.shape))
+    small = cv2.resize(ink.astype(np.float32), None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+    h, w = small.shape
+    best, best_score = 0.0, -1.0
+    for angle in np.arange(-max_angle, max_angle + 1e-9, step):
+        m = cv2.getRotationMatrix2D((w / 2, h / 2), float(angle), 1.0)
+        rot = cv2.warpAffine(small, m, (w, h), flags=cv2.INTER_LINEAR)
+        score = float((rot.sum(1) ** 2).sum() + (rot.sum(0) ** 2).sum())
+        if score > best_score:
+            best, best_score = float(angle), score
+    return round(best, 2)
+
+
+def ink_mask(rgb: np.ndarray) -> np.ndarray:
+    """(H, W) bool: pixels clearly darker than the paper (pale fills are not ink)."""
+    import cv2
+
+    lum = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY).astype(np.float32)
+    paper = float(np.percentile(lum, 90))
+    dark = paper - lum
+    otsu, _ = cv2.threshold(np.clip(dark, 0, 255).astype(np.uint8), 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
+    level = float(np.clip(otsu, 72, 160))
+    return dark > level
+
+
+def measure_wall_thickness(ink: np.ndarray) -> float:
+    """Typical wall thickness: the thickness of the thickest long strokes, robust to text."""
+    import cv2
+
+    filled = fill_bands(ink, 12)
+    dist = cv2.distanceTransform(filled.astype(np.uint8), cv2.DIST_L2, 5)
+    # local maxima of the distance along strokes give half-thicknesses; weight by how common
+    ridge = dist[(dist >= 1) & (dist >= cv2.dilate(dist, np.ones((3, 3), np.uint8)) - 1e-3)]
+    if ridge.size == 0:
+        return 3.0
+    values = np.round(2 * ridge)
+    hist = np.bincount(values.astype(int))
+    hist[:3] = 0
+    # walls dominate ink area at their thickness: weight counts by thickness (area of a ridge pixel)
+    weighted = hist * np.arange(len(hist))
+    if weighted.sum() == 0:
+        return 3.0
+    return float(max(3, np.argmax(weighted)))
+
+
+def fill_bands(ink: np.ndarray, max_width: float) -> np.ndarray:
+    """Ink plus the paper enclosed between two close parallel lines (outline and hatched walls)."""
+    import cv2
+
+    paper = (~ink).astype(np.uint8)
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(paper, connectivity=4)
+    dist = cv2.distanceTransform(paper, cv2.DIST_L2, 3)
+    peak = np.zeros(n, np.float32)
+    np.maximum.at(peak, labels.ravel(), dist.ravel())
+    h, w = ink.shape
+    touches = np.zeros(n, bool)
+    for edge in (labels[0], labels[-1], labels[:, 0], labels[:, -1]):
+        touches[np.unique(edge)] = True
+    narrow = (peak <= max_width / 2) & ~touches
+    narrow[0] = False
+    return ink | narrow[labels]
+
+
+def wall_mask(ink: np.ndarray, thickness: float, *, min_length: float = 40.0) -> np.ndarray:
+    """Walls: band-filled ink that is at least ~wall-thick, or long straight lines, in big pieces."""
+    import cv2
+
+    filled = fill_bands(ink, max(6.0, thickness * 1.5)).astype(np.uint8)
+    r = max(1, int(round(thickness * 0.3)))
+    thick = cv2.morphologyEx(filled, cv2.MORPH_OPEN, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1,) * 2))
+    length = int(max(min_length, 4 * thickness))
+    k = max(2, int(np.ceil(thickness * 0.6)))  # strokes thinner than ~0.6 wall (door leaves, text) go
+    core = cv2.morphologyEx(filled, cv2.MORPH_OPEN, np.ones((k, k), np.uint8)) if thickness < 6 else thick
+    lines = np.zeros_like(filled)
+    for se in _line_elements(length):
+        lines |= cv2.morphologyEx(core, cv2.MORPH_OPEN, se)
+    # thick ink counts where it joins the long-line network (junctions, curved walls), or is itself large
+    walls = lines | _reconstruct(thick & cv2.dilate(filled, np.ones((3, 3), np.uint8)), lines)
+    return _drop_small(walls.astype(bool), min_area=max(40.0, 6 * thickness * thickness))
+
+
+def _line_elements(length: int) -> list[np.ndarray]:
+    import cv2
+
+    horizontal = np.ones((1, length), np.uint8)
+    vertical = np.ones((length, 1), np.uint8)
+    diagonal = np.eye(int(length / 1.41), dtype=np.uint8)
+    return [horizontal, vertical, diagonal, diagonal[:, ::-1].copy()]
+
+
+def _reconstruct(candidates: np.ndarray, seeds: np.ndarray) -> np.ndarray:
+    """Connected pieces of ``candidates`` that touch ``seeds``, or are big on their own."""
+    import cv2
+
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(candidates.astype(np.uint8), connectivity=8)
+    hit = np.zeros(n, bool)
+    hit[np.unique(labels[seeds.astype(bool) & (labels > 0)])] = True
+    big = stats[:, cv2.CC_STAT_AREA] > 0.002 * candidates.size
+    keep = hit | big
+    keep[0] = False
+    return keep[labels].astype(np.uint8)
+
+
+def _drop_small(mask: np.ndarray, min_area: float) -> np.ndarray:
+    import cv2
+
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
+    keep = stats[:, cv2.CC_STAT_AREA] >= min_area
+    keep[0] = False
+    return keep[labels]
+
+
+def window_bands(ink: np.ndarray, thickness: float) -> np.ndarray:
+    """Window symbols: three or more thin lines running along the wall inside one wall-wide band.
+
+    A solid wall reads as one run of ink across the band, an outline or hatched wall as two (the
+    hatching is not along the wall), a window as its frame plus one or two glazing lines.
+    """
+    import cv2
+
+    band = int(round(thickness)) + 6
+    length = int(max(16, 2 * thickness))
+    out = np.zeros(ink.shape, bool)
+    for axis in (0, 1):
+        k = ink if axis == 0 else ink.T
+        lines = cv2.morphologyEx(k.astype(np.uint8), cv2.MORPH_OPEN, np.ones((1, length), np.uint8))
+        starts = (lines[1:] > lines[:-1]).astype(np.float32)  # a line begins below a non-line row
+        starts = np.vstack([lines[:1].astype(np.float32), starts])
+        runs = cv2.boxFilter(starts, -1, (1, band), normalize=False, borderType=cv2.BORDER_CONSTANT)
+        solid = cv2.boxFilter(lines.astype(np.float32), -1, (1, band), normalize=True,
+                              borderType=cv2.BORDER_CONSTANT)
+        cand = (runs >= 3) & (solid < 0.75)
+        cand = cv2.morphologyEx(cand.astype(np.uint8), cv2.MORPH_OPEN, np.ones((1, length), np.uint8))
+        cand = cv2.dilate(cand, np.ones((band // 2 * 2 + 1, 1), np.uint8)) & \
+            cv2.dilate(lines, np.ones((3, 1), np.uint8))
+        cand = cv2.morphologyEx(cand, cv2.MORPH_CLOSE, np.ones((band, 3), np.uint8))
+        cand = cv2.erode(cand, np.ones((5, 1), np.uint8))  # the frame lines sit just outside the wall band
+        out |= (cand > 0) if axis == 0 else (cand > 0).T
+    return _drop_small(out, min_area=2 * thickness * thickness)
+
+
+def _junction(walls: np.ndarray, x: int, y: int, gw: int, gh: int, thickness: float) -> bool:
+    """A gap that opens onto a channel as wide as itself is a corridor junction, not a door.
+
+    Rows at 0.8, 1.4 and 2 gap widths beyond the gap, on either side, are scanned from the gap's
+    middle for walls within a wall's reach of its ends; a door leaf (a gap width long) can close
+    only the first row.
+    """
+    h, w = walls.shape
+    slack = 2 * thickness + 6
+    mid = x + gw // 2
+    for sign in (-1, 1):
+        closed = 0
+        for f in (0.8, 1.4, 2.0):
+            row = int(y - f * gw) if sign < 0 else int(y + gh + f * gw)
+            if not 0 <= row < h or walls[row, mid]:
+                continue
+            line = walls[row]
+            closed += bool(line[max(0, int(x - slack)):mid].any() and line[mid:min(w, int(x + gw + slack))].any())
+        if closed >= 2:  # two of three rows: a door beside the junction may open one of them
+            return True
+    return False
+
+
+def _between_walls(bands: np.ndarray, walls: np.ndarray, thickness: float) -> np.ndarray:
+    """Keep bands that sit in a wall line: wall continues at both ends along the band's long axis."""
+    import cv2
+
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(bands.astype(np.uint8), connectivity=8)
+    keep = np.zeros(n, bool)
+    reach = 4
+    h, w = walls.shape
+    for i in range(1, n):
+        x, y, bw, bh, _ = stats[i]
+        if max(bw, bh) < 2 * thickness or min(bw, bh) > 2 * thickness + 8:
+            continue
+        if bw >= bh:
+            ends = walls[y:y + bh, max(0, x - reach):x], walls[y:y + bh, x + bw:min(w, x + bw + reach)]
+        else:
+            ends = walls[max(0, y - reach):y, x:x + bw], walls[y + bh:min(h, y + bh + reach), x:x + bw]
+        keep[i] = all(e.size and e.mean() > 0.25 for e in ends)
+    return keep[labels]
+
+
+def bridge_gaps(walls: np.ndarray, ink: np.ndarray, thickness: float, *, max_gap: float):
+    """Door and window bands across gaps between collinear wall ends (horizontal and vertical walls)."""
+    doors = np.zeros(walls.shape, bool)
+    windows = np.zeros(walls.shape, bool)
+    for axis in (1, 0):  # gaps along x (horizontal walls), then along y
+        w = walls if axis == 1 else walls.T
+        k = ink if axis == 1 else ink.T
+        d, win = _bridge_rows(w, k, thickness, max_gap)
+        if axis == 0:
+            d, win = d.T, win.T
+        doors |= d & ~windows
+        windows |= win & ~doors
+    return doors & ~walls, windows & ~walls
+
+
+def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: float):
+    """Gaps along rows between collinear horizontal wall pieces, as wall-thick bands.
+
+    Only horizontal pieces anchor the closing, so a vertical wall or an open door leaf standing
+    beside a gap cannot be bridged to.
+    """
+    import cv2
+
+    along = max(8, int(round(2.5 * thickness)))
+    horizontal = cv2.morphologyEx(walls.astype(np.uint8), cv2.MORPH_OPEN, np.ones((1, along), np.uint8))
+    length = int(max_gap) | 1
+    closed = cv2.morphologyEx(horizontal, cv2.MORPH_CLOSE, np.ones((1, length), np.uint8))
+    gap = ((closed > 0) & ~walls).astype(np.uint8)
+    all_walls, walls = walls, horizontal > 0
+    # a wall edge a pixel off straight leaves one-row slivers: keep only bands at least half a wall thick
+    gap = cv2.morphologyEx(gap, cv2.MORPH_OPEN, np.ones((max(2, int(thickness * 0.5)), 1), np.uint8))
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(gap, connectivity=4)
+    doors = np.zeros(walls.shape, bool)
+    windows = np.zeros(walls.shape, bool)
+    t = max(thickness, 3.0)
+    for i in range(1, n):
+        x, y, gw, gh, area = stats[i]
+        if gw < max(6, 0.6 * t) or gh > 1.7 * t + 3 or gh < 0.5 * t or area < 0.5 * gw * gh:
+            continue
+        # the wall must continue on both sides with about the same band (collinear wall ends)
+        rows = slice(y, y + gh)
+        left = walls[rows, max(0, x - 3):x].any(axis=1).mean() if x >= 1 else 0
+        right = walls[rows, x + gw:x + gw + 3].any(axis=1).mean() if x + gw < walls.shape[1] else 0
+        if left < 0.6 or right < 0.6 or _junction(all_walls, x, y, gw, gh, thickness):
+            continue
+        region = labels[y:y + gh, x:x + gw] == i
+        inner = ink[y:y + gh, x + 2:max(x + 3, x + gw - 2)]
+        lines_along = inner.mean(axis=1) if inner.size else np.zeros(1)
+        is_window = (lines_along > 0.7).sum() >= 1 and inner.mean() > 0.12
+        target = windows if is_window else doors
+        target[y:y + gh, x:x + gw] |= region
+    return doors, windows
