@@ -40,3 +40,52 @@ def is_corridor(name: str | None, shape: Shape, doors: int, *, min_elongation: f
     long_and_thin = shape.elongation >= min_elongation and doors >= min_doors
     busy = shape.elongation >= min_elongation * 0.6 and doors >= 2 * min_doors
     return long_and_thin or busy
+
+
+def merge_corridor_pieces(labels: np.ndarray, regions: list, doors: list, names: dict, corridors: set, *,
+                          ratio: float = 0.75) -> None:
+    """Undo false doors across a corridor: join a corridor and an unnamed neighbour no wider than
+    it when the "door" between them is nearly as wide as that neighbour (a junction or a corridor's
+    end cut off by a gap the segmenter bridged). Updates all arguments in place.
+    """
+    from .rooms import describe_region
+
+    by_label = {r.label: r for r in regions}
+    shapes = {}
+
+    def shape(label):
+        if label not in shapes:
+            x, y, w, h = by_label[label].bbox
+            shapes[label] = region_shape(labels[y:y + h, x:x + w] == label)
+        return shapes[label]
+
+    merged = True
+    while merged:
+        merged = False
+        for d in doors:
+            if d.kind != "door" or not (set(d.rooms) & corridors):
+                continue
+            keep = d.rooms[0] if d.rooms[0] in corridors else d.rooms[1]
+            other = d.rooms[1] if keep == d.rooms[0] else d.rooms[0]
+            name = names[other][0]
+            if name and not is_corridor_name(name) and text_role(name) == "name":
+                continue
+            if d.width < ratio * shape(other).width or shape(other).width > 1.3 * shape(keep).width:
+                continue  # a real door is narrower than the room behind it, and rooms are wider than corridors
+            y0, x0, crop = d.pixels
+            view = labels[y0:y0 + crop.shape[0], x0:x0 + crop.shape[1]]
+            view[crop] = keep
+            labels[labels == other] = keep
+            doors.remove(d)
+            for e in doors:
+                e.rooms = tuple(keep if r == other else r for r in e.rooms)
+            doors[:] = [e for e in doors if not (e.kind == "door" and e.rooms[0] == e.rooms[1])]
+            regions[:] = [r for r in regions if r.label != other]
+            by_label[keep] = describe_region(labels, keep)
+            regions[[r.label for r in regions].index(keep)] = by_label[keep]
+            shapes.pop(keep, None)
+            if names[keep][0] is None:
+                names[keep] = names[other]
+            corridors.discard(other)
+            merged = True
+            break

@@ -14,6 +14,7 @@ class DoorRegion:
     rooms: tuple  # room labels it joins (two for a door, one for an exterior opening)
     kind: str  # "door" or "opening"
     type: str | None = None  # for openings: "window" or "entrance"
+    pixels: tuple = ()  # (y0, x0, bool crop) of the region, so a stage can fill it in
 
 
 def find_doors(door: np.ndarray, window: np.ndarray, rooms: np.ndarray, outside: np.ndarray, *,
@@ -45,8 +46,10 @@ def find_doors(door: np.ndarray, window: np.ndarray, rooms: np.ndarray, outside:
             (_, _), (a, b), _ = cv2.minAreaRect(pts) if len(pts) >= 3 else ((0, 0), (w, h), 0)
             centre = (float(cents[i][0]), float(cents[i][1]))
             width = float(max(a, b, 1.0))
+            pixels = (y0, x0, region)
             if len(ids) >= 2:
-                out.append(DoorRegion(centre, width, (int(ids[0]), int(ids[1])), "door"))
+                out.append(DoorRegion(centre, width, (int(ids[0]), int(ids[1])), "door", None, pixels))
             elif len(ids) == 1 and outdoors:
-                out.append(DoorRegion(centre, width, (int(ids[0]),), "opening", "window" if is_window else "entrance"))
+                kind = "window" if is_window else "entrance"
+                out.append(DoorRegion(centre, width, (int(ids[0]),), "opening", kind, pixels))
     return out

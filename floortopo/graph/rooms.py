@@ -36,21 +36,29 @@ def label_rooms(free: np.ndarray, *, min_area: float = 100.0, simplify: float = 
     new_ids = np.zeros(n, np.int32)
     new_ids[keep] = np.arange(1, keep.sum() + 1)
     relabelled = new_ids[labels]
-    regions = []
-    for old in np.flatnonzero(keep):
-        x, y, w, h, area = stats[old]
-        crop = (labels[y:y + h, x:x + w] == old).astype(np.uint8)
-        contours, _ = cv2.findContours(crop, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
-        contour = max(contours, key=cv2.contourArea)
-        poly = cv2.approxPolyDP(contour, simplify, True)[:, 0, :] + [x, y]
-        cx, cy = cents[old]
-        if not crop[min(h - 1, max(0, int(cy) - y)), min(w - 1, max(0, int(cx) - x))]:
-            dist = cv2.distanceTransform(crop, cv2.DIST_L2, 3)
-            py, px = np.unravel_index(np.argmax(dist), dist.shape)
-            cx, cy = float(px + x), float(py + y)
-        regions.append(Region(int(new_ids[old]), int(area), (float(cx), float(cy)),
-                              poly.astype(float).tolist(), (int(x), int(y), int(w), int(h))))
+    regions = [describe_region(relabelled, int(new_ids[old]), tuple(int(v) for v in stats[old][:4]),
+                               simplify=simplify) for old in np.flatnonzero(keep)]
     return relabelled, regions
+
+
+def describe_region(labels: np.ndarray, label: int, bbox: tuple | None = None, *, simplify: float = 1.5) -> Region:
+    """Area, contour centre (moved inside when it falls outside), simplified outline and box of one label."""
+    import cv2
+
+    if bbox is None:
+        ys, xs = np.nonzero(labels == label)
+        bbox = (int(xs.min()), int(ys.min()), int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1))
+    x, y, w, h = bbox
+    crop = (labels[y:y + h, x:x + w] == label).astype(np.uint8)
+    contours, _ = cv2.findContours(crop, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    contour = max(contours, key=cv2.contourArea)
+    poly = cv2.approxPolyDP(contour, simplify, True)[:, 0, :] + [x, y]
+    m = cv2.moments(crop, binaryImage=True)
+    cx, cy = m["m10"] / m["m00"], m["m01"] / m["m00"]
+    if not crop[min(h - 1, max(0, int(cy))), min(w - 1, max(0, int(cx)))]:
+        dist = cv2.distanceTransform(crop, cv2.DIST_L2, 3)
+        cy, cx = np.unravel_index(np.argmax(dist), dist.shape)
+    return Region(int(label), int(m["m00"]), (float(cx + x), float(cy + y)), poly.astype(float).tolist(), bbox)
 
 
 def exterior_mask(free: np.ndarray) -> np.ndarray:

@@ -7,10 +7,10 @@ import re
 import numpy as np
 
 _NUM = r"\d+(?:[.,]\d+)?"
-_FEET = r"\d+\s*['’]\s*(?:\d+\s*(?:\"|''|”)?)?"
-DIMENSION = re.compile(
-    rf"^\s*(?:{_NUM}\s*(?:m|mm|cm|ft)?\s*[x×X*]\s*{_NUM}\s*(?:m|mm|cm|ft)?|{_FEET}\s*[x×X*]\s*{_FEET})\s*\.?$")
-AREA = re.compile(rf"^\s*{_NUM}\s*(?:m2|m²|sq\.?\s*ft|sqft|sf|sq\.?\s*m|ft2|ft²)\s*$", re.I)
+_MARKS = r"[^\w\s]{0,3}"  # feet/inch marks, often read as ' " ° * ’ ”
+_LENGTH = rf"{_NUM}\s*{_MARKS}\s*(?:{_NUM}\s*{_MARKS})?\s*(?:m|mm|cm|ft|in)?\.?"
+DIMENSION = re.compile(rf"^\s*{_LENGTH}\s*[x×X*]\s*{_LENGTH}\s*$")
+AREA = re.compile(rf"^\s*{_NUM}\s*(?:m2|m²|sq\.?\s*ft|sqft|sf|sq\.?\s*m|ft2|ft²)\.?\s*$", re.I)
 ROOM_NUMBER = re.compile(r"^\s*[A-Z]?\d{2,5}[A-Z]?\s*$")
 MEASURE = re.compile(rf"^\s*{_NUM}\s*(?:m|mm|cm)?\s*$")
 CORRIDOR_WORDS = re.compile(r"\b(corridor|hall|hallway|passage|walkway|circulation)\b", re.I)

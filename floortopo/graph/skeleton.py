@@ -23,7 +23,7 @@ def corridor_width(mask: np.ndarray, skeleton: np.ndarray | None = None) -> floa
     """Median width of a corridor: twice the distance to its walls along its skeleton."""
     import cv2
 
-    dist = cv2.distanceTransform(mask.astype(np.uint8), cv2.DIST_L2, 5)
+    dist = cv2.distanceTransform(np.pad(mask.astype(np.uint8), 1), cv2.DIST_L2, 5)[1:-1, 1:-1]
     if skeleton is None:
         from skimage.morphology import skeletonize
 
@@ -50,8 +50,9 @@ def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle
     if not mask.any():
         return SkeletonGraph()
     ys, xs = np.nonzero(mask)
-    y0, x0 = max(0, ys.min() - 1), max(0, xs.min() - 1)
-    crop = mask[y0:ys.max() + 2, x0:xs.max() + 2]
+    # a one-pixel frame of background, so the distance transform always has a wall to measure to
+    crop = np.pad(mask[ys.min():ys.max() + 1, xs.min():xs.max() + 1], 1)
+    y0, x0 = ys.min() - 1, xs.min() - 1
     skel = skeletonize(crop)
     w = float(width) if width else corridor_width(crop, skel)
     nodes, edges = _trace(skel)

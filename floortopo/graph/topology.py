@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..mapschema import FloorMap
-from .corridors import is_corridor, region_shape
+from .corridors import is_corridor, merge_corridor_pieces, region_shape
 from .doors import find_doors
 from .masks import denoise
 from .rooms import exterior_mask, label_rooms
@@ -70,6 +70,7 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
         if is_corridor(named[r.label][0], shape, door_count.get(r.label, 0),
                        min_elongation=options.min_elongation, min_doors=options.min_doors):
             corridor_labels.add(r.label)
+    merge_corridor_pieces(labels, regions, doors, named, corridor_labels)
     lap("corridors")
     fmap = FloorMap(int(classes.shape[1]), int(classes.shape[0]))
     ids = _space_nodes(fmap, regions, named, corridor_labels, options)

@@ -224,26 +224,29 @@ def window_bands(ink: np.ndarray, thickness: float) -> np.ndarray:
 
 
 def _junction(walls: np.ndarray, x: int, y: int, gw: int, gh: int, thickness: float) -> bool:
-    """A gap that opens onto a channel as wide as itself is a corridor junction, not a door.
-
-    Rows at 0.8, 1.4 and 2 gap widths beyond the gap, on either side, are scanned from the gap's
-    middle for walls within a wall's reach of its ends; a door leaf (a gap width long) can close
-    only the first row.
+    """A gap whose two ends run on, on one side, into walls at least 1.6 gap widths long is the
+    mouth of a corridor (a junction), not a door: door leaves are a gap width long at most, and
+    on one end only, or half as long on both. The other side must be indoors (a corridor), else
+    it is an entrance at a corridor's end.
     """
-    h, w = walls.shape
-    slack = 2 * thickness + 6
-    mid = x + gw // 2
+    h = walls.shape[0]
+    reach = int(1.6 * gw)
+    t = int(np.ceil(thickness)) + 2
+    ends = ((max(0, x - t), x), (x + gw, x + gw + t))
     for sign in (-1, 1):
-        closed = 0
-        for f in (0.8, 1.4, 2.0):
-            row = int(y - f * gw) if sign < 0 else int(y + gh + f * gw)
-            if not 0 <= row < h or walls[row, mid]:
-                continue
-            line = walls[row]
-            closed += bool(line[max(0, int(x - slack)):mid].any() and line[mid:min(w, int(x + gw + slack))].any())
-        if closed >= 2:  # two of three rows: a door beside the junction may open one of them
+        rows = slice(max(0, y - reach), y) if sign < 0 else slice(y + gh, min(h, y + gh + reach))
+        strips = [walls[rows, a:b] for a, b in ends]
+        if all(s.size and s.any(axis=1).mean() >= 0.7 for s in strips) and \
+                _wall_across(walls, x + gw // 2, y, gh, -sign, 4 * gw):
             return True
     return False
+
+
+def _wall_across(walls: np.ndarray, col: int, y: int, gh: int, sign: int, reach: float) -> bool:
+    """Whether a wall crosses column ``col`` within ``reach`` px beyond the gap on side ``sign``."""
+    h = walls.shape[0]
+    rows = slice(max(0, int(y - reach)), y) if sign < 0 else slice(y + gh + 1, min(h, int(y + gh + 1 + reach)))
+    return bool(walls[rows, col].any())
 
 
 def _between_walls(bands: np.ndarray, walls: np.ndarray, thickness: float) -> np.ndarray:
@@ -290,11 +293,16 @@ def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: 
     import cv2
 
     along = max(8, int(round(2.5 * thickness)))
-    horizontal = cv2.morphologyEx(walls.astype(np.uint8), cv2.MORPH_OPEN, np.ones((1, along), np.uint8))
-    length = int(max_gap) | 1
+    w8 = walls.astype(np.uint8)
+    vertical = cv2.morphologyEx(w8, cv2.MORPH_OPEN, np.ones((along, 1), np.uint8))
+    # what is left once vertical runs go: horizontal walls, down to the short stub between a corner
+    # and a door jamb; strokes narrower than most of a wall (door leaves) go too
+    short = max(3, int(np.ceil(0.8 * thickness)))
+    horizontal = cv2.morphologyEx(w8 & (1 - vertical), cv2.MORPH_OPEN, np.ones((1, short), np.uint8))
+    # anchors may stand a junction's width beyond the gap (the stem of a T was removed above)
+    length = int(max_gap + 2 * thickness) | 1
     closed = cv2.morphologyEx(horizontal, cv2.MORPH_CLOSE, np.ones((1, length), np.uint8))
     gap = ((closed > 0) & ~walls).astype(np.uint8)
-    all_walls, walls = walls, horizontal > 0
     # a wall edge a pixel off straight leaves one-row slivers: keep only bands at least half a wall thick
     gap = cv2.morphologyEx(gap, cv2.MORPH_OPEN, np.ones((max(2, int(thickness * 0.5)), 1), np.uint8))
     n, labels, stats, _ = cv2.connectedComponentsWithStats(gap, connectivity=4)
@@ -303,13 +311,13 @@ def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: 
     t = max(thickness, 3.0)
     for i in range(1, n):
         x, y, gw, gh, area = stats[i]
-        if gw < max(6, 0.6 * t) or gh > 1.7 * t + 3 or gh < 0.5 * t or area < 0.5 * gw * gh:
+        if gw < max(6, 0.6 * t) or gw > max_gap or gh > 1.7 * t + 3 or gh < 0.5 * t or area < 0.5 * gw * gh:
             continue
         # the wall must continue on both sides with about the same band (collinear wall ends)
         rows = slice(y, y + gh)
         left = walls[rows, max(0, x - 3):x].any(axis=1).mean() if x >= 1 else 0
         right = walls[rows, x + gw:x + gw + 3].any(axis=1).mean() if x + gw < walls.shape[1] else 0
-        if left < 0.6 or right < 0.6 or _junction(all_walls, x, y, gw, gh, thickness):
+        if left < 0.6 or right < 0.6 or _junction(walls, x, y, gw, gh, thickness):
             continue
         region = labels[y:y + gh, x:x + gw] == i
         inner = ink[y:y + gh, x + 2:max(x + 3, x + gw - 2)]

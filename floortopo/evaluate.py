@@ -1,0 +1,145 @@
+"""Scoring a predicted map against a truth map: the paper's Table III, plus names and adjacency.
+
+Matching is one-to-one and greedy by distance:
+- a predicted room matches the truth room whose polygon contains its (x, y);
+- a door matches the nearest unmatched truth door within max(width, 12) px;
+- an intersection matches the nearest unmatched truth intersection within its ``tol`` (the corridor
+  width; 40 px where the truth gives none).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .mapschema import FloorMap
+
+DEFAULT_TOL = 40.0
+
+
+@dataclass
+class Counts:
+    truth: int = 0
+    tp: int = 0
+    fp: int = 0
+
+    def add(self, other: "Counts") -> None:
+        self.truth += other.truth
+        self.tp += other.tp
+        self.fp += other.fp
+
+
+@dataclass
+class TopologyScore:
+    rooms: Counts = field(default_factory=Counts)
+    doors: Counts = field(default_factory=Counts)
+    intersections: Counts = field(default_factory=Counts)
+    names_correct: int = 0
+    names_total: int = 0  # matched truth rooms that have a name
+    adjacency_correct: int = 0
+    adjacency_total: int = 0  # matched doors
+
+    def add(self, other: "TopologyScore") -> None:
+        for k in ("rooms", "doors", "intersections"):
+            getattr(self, k).add(getattr(other, k))
+        self.names_correct += other.names_correct
+        self.names_total += other.names_total
+        self.adjacency_correct += other.adjacency_correct
+        self.adjacency_total += other.adjacency_total
+
+    def as_dict(self) -> dict:
+        out = {}
+        for k in ("rooms", "doors", "intersections"):
+            c = getattr(self, k)
+            out[k] = {"truth": c.truth, "tp": c.tp, "fp": c.fp}
+        out["names"] = {"correct": self.names_correct, "total": self.names_total}
+        out["adjacency"] = {"correct": self.adjacency_correct, "total": self.adjacency_total}
+        return out
+
+    def table(self) -> str:
+        """Rows as the paper's Table III (TP/truth and FP/truth), plus names and adjacency."""
+        lines = ["| nodes | TP | FP | TP % | FP % |", "|---|---|---|---|---|"]
+        for k in ("rooms", "doors", "intersections"):
+            c = getattr(self, k)
+            lines.append(f"| {k} | {c.tp}/{c.truth} | {c.fp}/{c.truth} | {_pct(c.tp, c.truth)} | {_pct(c.fp, c.truth)} |")
+        lines.append(f"| names | {self.names_correct}/{self.names_total} | | {_pct(self.names_correct, self.names_total)} | |")
+        lines.append(f"| adjacency | {self.adjacency_correct}/{self.adjacency_total} | | "
+                     f"{_pct(self.adjacency_correct, self.adjacency_total)} | |")
+        return "\n".join(lines)
+
+
+def _pct(a: int, b: int) -> str:
+    return f"{100 * a / b:.1f}" if b else "-"
+
+
+def score_maps(pred: FloorMap, truth: FloorMap) -> TopologyScore:
+    """Table III counts for one plan."""
+    from shapely.geometry import Point, Polygon
+
+    score = TopologyScore()
+    t_rooms = truth.nodes_of("room")
+    p_rooms = pred.nodes_of("room")
+    polys = [Polygon(r["polygon"]).buffer(0) if len(r.get("polygon", [])) >= 3 else None for r in t_rooms]
+    pairs = []
+    for i, p in enumerate(p_rooms):
+        pt = Point(p["x"], p["y"])
+        for j, (t, poly) in enumerate(zip(t_rooms, polys)):
+            if poly is not None and poly.contains(pt):
+                pairs.append((float(np.hypot(p["x"] - t["x"], p["y"] - t["y"])), i, j))
+    room_match = _greedy(pairs)
+    score.rooms = Counts(len(t_rooms), len(room_match), len(p_rooms) - len(room_match))
+    for i, j in room_match.items():
+        truth_name = t_rooms[j].get("name")
+        if truth_name:
+            score.names_total += 1
+            score.names_correct += _norm(p_rooms[i].get("name")) == _norm(truth_name)
+    door_match = _match_points(pred.nodes_of("door"), truth.nodes_of("door"),
+                               lambda t: max(float(t.get("width", 0) or 0), 12.0))
+    score.doors = Counts(len(truth.nodes_of("door")), len(door_match), len(pred.nodes_of("door")) - len(door_match))
+    space_map = {p_rooms[i]["id"]: t_rooms[j]["id"] for i, j in room_match.items()}
+    p_doors, t_doors = pred.nodes_of("door"), truth.nodes_of("door")
+    for i, j in door_match.items():
+        score.adjacency_total += 1
+        got = sorted(_space_key(r, pred, space_map) for r in p_doors[i]["rooms"])
+        want = sorted(_space_key(r, truth, None) for r in t_doors[j]["rooms"])
+        score.adjacency_correct += got == want
+    inter = _match_points(pred.nodes_of("intersection"), truth.nodes_of("intersection"),
+                          lambda t: float(t.get("tol", DEFAULT_TOL)))
+    n_t, n_p = len(truth.nodes_of("intersection")), len(pred.nodes_of("intersection"))
+    score.intersections = Counts(n_t, len(inter), n_p - len(inter))
+    return score
+
+
+def _space_key(node_id: str, fmap: FloorMap, space_map: dict | None) -> str | None:
+    kind = fmap.node(node_id)["kind"]
+    if kind == "corridor":
+        return "corridor"
+    if space_map is None:
+        return node_id
+    return space_map.get(node_id, f"unmatched:{node_id}")
+
+
+def _match_points(pred: list, truth: list, radius) -> dict:
+    pairs = []
+    for i, p in enumerate(pred):
+        for j, t in enumerate(truth):
+            d = float(np.hypot(p["x"] - t["x"], p["y"] - t["y"]))
+            if d <= radius(t):
+                pairs.append((d, i, j))
+    return _greedy(pairs)
+
+
+def _greedy(pairs) -> dict:
+    """One-to-one matching, nearest pairs first: {pred index: truth index}."""
+    used_p, used_t, out = set(), set(), {}
+    for _, i, j in sorted(pairs):
+        if i not in used_p and j not in used_t:
+            out[i] = j
+            used_p.add(i)
+            used_t.add(j)
+    return out
+
+
+def _norm(name) -> str:
+    return "".join(str(name).lower().split()) if name else ""
