@@ -30,7 +30,122 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="output folder")
     p.add_argument("--workers", type=int, default=1, help="processes (default 1)")
     p.set_defaults(func=_synth)
+
+    p = sub.add_parser("map", help="floor plan image to a topological semantic map",
+                       description="Segment a plan, read its text and write its map (floortopo.map/1 JSON; "
+                                   ".graphml and .geojson by extension).")
+    p.add_argument("image", help="plan image (PNG, JPEG, TIFF, ...)")
+    p.add_argument("-o", "--output", required=True, help="output map: .json, .graphml or .geojson")
+    p.add_argument("--segmenter", help="segmenter name (see: floortopo segmenters)")
+    p.add_argument("--ocr", help="OCR backend: rapidocr (default), tesseract or none")
+    p.add_argument("--config", help="pipeline config: a .toml/.json file or a preset (default, no-ocr, fast)")
+    p.add_argument("--overlay", help="also write an overlay picture (PNG)")
+    p.add_argument("--timings", action="store_true", help="print per-stage seconds to stderr")
+    p.set_defaults(func=_map)
+
+    p = sub.add_parser("segment", help="floor plan image to a class-index mask PNG",
+                       description="Write a class-index PNG at the input's size: 0 background, 1 wall, "
+                                   "2 door/opening, 3 window.")
+    p.add_argument("image")
+    p.add_argument("-o", "--output", required=True, help="output mask (.png)")
+    p.add_argument("--segmenter", default="classical")
+    p.set_defaults(func=_segment)
+
+    p = sub.add_parser("eval", help="score predicted maps against truth maps (Table III)",
+                       description="PRED and TRUTH are map files, or folders whose maps pair up by file name.")
+    p.add_argument("pred")
+    p.add_argument("truth")
+    p.add_argument("--json", action="store_true", help="print the counts as JSON")
+    p.set_defaults(func=_eval)
+
+    p = sub.add_parser("segmenters", help="list the available segmenters")
+    p.add_argument("--json", action="store_true", help="print [{name, params, weights, description}] as JSON")
+    p.set_defaults(func=_segmenters)
     return parser
+
+
+MAP_SUFFIXES = (".json", ".graphml", ".geojson")
+
+
+def _map(args) -> int:
+    from pathlib import Path
+
+    from .errors import ConfigError
+    from .pipeline import Pipeline
+
+    if Path(args.output).suffix.lower() not in MAP_SUFFIXES:
+        raise ConfigError(f"output must end in one of {', '.join(MAP_SUFFIXES)}, got {args.output!r}")
+    if args.overlay and not args.overlay.lower().endswith(".png"):
+        raise ConfigError(f"--overlay must be a .png path, got {args.overlay!r}")
+    pipeline = Pipeline.from_config(args.config, segmenter=args.segmenter, ocr=args.ocr)
+    result = pipeline.run(args.image)
+    picture = result.overlay() if args.overlay else None  # everything is computed before anything is written
+    result.save(args.output)
+    if picture is not None:
+        from .imageio import save_png
+
+        save_png(args.overlay, picture)
+    counts = {k: len(result.map.nodes_of(k)) for k in ("room", "corridor", "door", "opening", "intersection")}
+    print(f"{args.output}: " + ", ".join(f"{v} {k}s" for k, v in counts.items()))
+    if args.timings:
+        for stage, seconds in result.timings.items():
+            print(f"{stage:>14}: {seconds * 1000:8.1f} ms", file=sys.stderr)
+    return 0
+
+
+def _segment(args) -> int:
+    from .errors import ConfigError
+    from .imageio import save_png
+    from .segment import create_segmenter
+
+    if not args.output.lower().endswith(".png"):
+        raise ConfigError(f"output must be a .png path, got {args.output!r}")
+    classes = create_segmenter(args.segmenter).segment(args.image)
+    save_png(args.output, classes)
+    print(f"wrote {args.output} ({classes.shape[1]}x{classes.shape[0]})")
+    return 0
+
+
+def _eval(args) -> int:
+    import json
+    from pathlib import Path
+
+    from .errors import SchemaError
+    from .evaluate import TopologyScore, score_maps
+    from .mapschema import read_map
+
+    pred, truth = Path(args.pred), Path(args.truth)
+    if pred.is_dir() != truth.is_dir():
+        raise SchemaError("PRED and TRUTH must both be files or both be folders")
+    if pred.is_dir():
+        pairs = [(p, truth / p.name) for p in sorted(pred.glob("*.json")) if (truth / p.name).is_file()]
+        if not pairs:
+            raise SchemaError(f"no map in {pred} has a truth map of the same name in {truth}")
+    else:
+        pairs = [(pred, truth)]
+    total = TopologyScore()
+    for p, t in pairs:
+        total.add(score_maps(read_map(p), read_map(t)))
+    if args.json:
+        print(json.dumps({"plans": len(pairs), **total.as_dict()}, indent=1))
+    else:
+        print(f"{len(pairs)} plan(s)")
+        print(total.table())
+    return 0
+
+
+def _segmenters(args) -> int:
+    import json
+
+    from .segment import list_segmenters
+
+    items = list_segmenters()
+    if args.json:
+        print(json.dumps(items, indent=1))
+    else:
+        for item in items:
+            print(f"{item['name']:<12} {item['description']}")
+    return 0
 
 
 def _synth(args) -> int:
@@ -48,6 +163,9 @@ def main(argv=None) -> int:
         return args.func(args)
     except FloortopoError as exc:
         print(f"floortopo: error: {exc}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        print("floortopo: error: out of memory (is the image very large?)", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("floortopo: interrupted", file=sys.stderr)

@@ -24,6 +24,7 @@ class GraphOptions:
     min_door_fraction: float = 1.0  # door specks below (fraction * thickness)^2 px are dropped
     min_room_area: float = 100.0  # px; rooms below max(this, (room_fraction * thickness)^2) are specks
     room_fraction: float = 3.0
+    relative_min_area: float = 0.05  # ...and below this fraction of the median room area
     min_elongation: float = 4.0  # corridor shape rule
     min_doors: int = 3
     corner_angle: float = 40.0  # degrees of turn that make a corridor corner
@@ -52,6 +53,10 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     lap("denoise")
     min_area = max(options.min_room_area, (options.room_fraction * masks.thickness) ** 2)
     labels, regions = label_rooms(masks.free, min_area=min_area)
+    if regions:  # boxes of furniture drawn as heavy as walls are far smaller than the plan's rooms
+        typical = float(np.median([r.area for r in regions]))
+        if options.relative_min_area * typical > min_area:
+            labels, regions = label_rooms(masks.free, min_area=options.relative_min_area * typical)
     outside = exterior_mask(masks.free)
     lap("rooms")
     doors = find_doors(masks.door, masks.window, labels, outside)

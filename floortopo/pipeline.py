@@ -1,0 +1,100 @@
+"""``Pipeline.from_config(cfg).run(img)``: segmentation, OCR and the graph stages in one object."""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .config import PipelineConfig, load_config
+from .errors import ConfigError, InvalidImageError
+from .mapschema import FloorMap
+
+MIN_SIDE = 16  # px; smaller images cannot hold a plan
+
+
+@dataclass
+class MapResult:
+    """What one run produced: the map, the class map, the OCR texts and per-stage timings."""
+
+    map: FloorMap
+    segmentation: np.ndarray  # (H, W) uint8 classes
+    texts: list
+    image: np.ndarray  # (H, W, 3) uint8 RGB, as read
+    rooms: np.ndarray  # (H, W) int32 region labels
+    timings: dict = field(default_factory=dict)
+
+    @property
+    def graph(self):
+        """The map as a ``networkx.Graph``."""
+        return self.map.to_networkx()
+
+    def to_json(self) -> str:
+        return self.map.to_json()
+
+    def save(self, path) -> None:
+        """Write by extension: ``.json`` (floortopo.map/1), ``.graphml`` or ``.geojson`` (pixel coordinates)."""
+        from .exports import to_geojson, to_graphml
+        from .imageio import write_atomic
+
+        path = Path(path)
+        writers = {".json": lambda: self.to_json(), ".graphml": lambda: to_graphml(self.map),
+                   ".geojson": lambda: json.dumps(to_geojson(self.map), indent=1)}
+        suffix = path.suffix.lower()
+        if suffix not in writers:
+            raise ConfigError(f"cannot save a map as {suffix or 'a file without extension'!r}; use one of "
+                              f"{', '.join(writers)}")
+        write_atomic(path, writers[suffix]().encode("utf-8"))
+
+    def overlay(self) -> np.ndarray:
+        from .render import overlay
+
+        return overlay(self.image, self.map, rooms=self.rooms)
+
+    def save_overlay(self, path) -> None:
+        from .imageio import save_png
+
+        save_png(path, self.overlay())
+
+
+class Pipeline:
+    """Segmenter → OCR → denoise → rooms → doors → corridors → intersections → edges → names."""
+
+    def __init__(self, config: PipelineConfig):
+        from .ocr import create_ocr
+        from .segment import create_segmenter
+
+        self.config = config
+        self.segmenter = create_segmenter(config.segmenter, **config.segmenter_params)
+        self.ocr = create_ocr(config.ocr, **config.ocr_params)
+
+    @classmethod
+    def from_config(cls, config=None, **overrides) -> "Pipeline":
+        """``config`` is a dict, a preset name, a .toml/.json path or a PipelineConfig;
+        ``overrides`` (e.g. ``segmenter="classical"``, ``ocr="none"``) replace its fields."""
+        return cls(load_config(config).with_overrides(**overrides))
+
+    def run(self, image) -> MapResult:
+        """Map one plan given as a path, an ndarray or a PIL image."""
+        from .graph.topology import build_map
+        from .imageio import load_image
+
+        timings = {}
+        t0 = time.perf_counter()
+        rgb = load_image(image)
+        if min(rgb.shape[:2]) < MIN_SIDE:
+            raise InvalidImageError(f"image is {rgb.shape[1]}x{rgb.shape[0]} px; a plan needs at least "
+                                    f"{MIN_SIDE} px a side")
+        timings["load"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        classes = self.segmenter.segment(rgb)
+        timings["segment"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        texts = self.ocr.read(rgb)
+        timings["ocr"] = time.perf_counter() - t0
+        topo = build_map(classes, texts, self.config.graph)
+        timings.update(topo.timings)
+        return MapResult(topo.map, classes, texts, rgb, topo.rooms, timings)

@@ -1,0 +1,167 @@
+"""Graph stages on small hand-drawn class maps with known answers."""
+
+import numpy as np
+import pytest
+
+from floortopo.classes import DOOR, WALL, WINDOW
+from floortopo.errors import InvalidImageError
+from floortopo.graph import corridor_graph, denoise, find_doors, label_rooms, name_of, text_role
+from floortopo.graph.corridors import Shape, is_corridor, region_shape
+from floortopo.graph.rooms import exterior_mask
+from floortopo.graph.topology import build_map
+from floortopo.ocr import TextBox
+
+
+def two_rooms():
+    """Two rooms side by side (x 10..100 and 100..190), a door between them, a window outside."""
+    m = np.zeros((120, 200), np.uint8)
+    m[10:14, 10:190] = WALL
+    m[106:110, 10:190] = WALL
+    m[10:110, 10:14] = WALL
+    m[10:110, 186:190] = WALL
+    m[10:110, 98:102] = WALL
+    m[50:75, 98:102] = DOOR
+    m[106:110, 30:60] = WINDOW
+    return m
+
+
+def test_label_rooms_four_connectivity_does_not_leak_diagonally():
+    free = np.ones((40, 40), bool)
+    free[20, :] = False
+    free[:, 20] = False
+    free[20, 20] = True  # the walls meet only diagonally around this pixel
+    free[0, :] = free[-1, :] = free[:, 0] = free[:, -1] = False
+    labels, regions = label_rooms(free, min_area=10)
+    assert len(regions) == 4  # 8-connectivity would have joined them through (20, 20)
+
+
+def test_label_rooms_drops_outside_and_specks():
+    m = two_rooms()
+    masks = denoise(m)
+    labels, regions = label_rooms(masks.free, min_area=100)
+    assert len(regions) == 2
+    assert labels[0, 0] == 0 and labels[60, 50] != labels[60, 150]
+    for r in regions:
+        assert labels[int(r.centre[1]), int(r.centre[0])] == r.label
+        assert r.area > 80 * 80
+
+
+def test_denoise_measures_thickness_and_seals_cracks():
+    m = two_rooms()
+    m[30, 98:102] = 0  # a one-pixel crack through the middle wall
+    masks = denoise(m)
+    assert 3 <= masks.thickness <= 5
+    labels, regions = label_rooms(masks.free, min_area=100)
+    assert len(regions) == 2
+
+
+def test_find_doors_joins_the_two_rooms_and_window_faces_outside():
+    masks = denoise(two_rooms())
+    labels, regions = label_rooms(masks.free, min_area=100)
+    doors = find_doors(masks.door, masks.window, labels, exterior_mask(masks.free))
+    kinds = sorted((d.kind, d.type) for d in doors)
+    assert kinds == [("door", None), ("opening", "window")]
+    door = next(d for d in doors if d.kind == "door")
+    assert set(door.rooms) == {labels[60, 50], labels[60, 150]}
+    assert 24 <= door.width <= 27
+    window = next(d for d in doors if d.kind == "opening")
+    assert window.rooms == (labels[60, 50],)
+
+
+def band(shape, boxes):
+    m = np.zeros(shape, bool)
+    for x0, y0, x1, y1 in boxes:
+        m[y0:y1, x0:x1] = True
+    return m
+
+
+@pytest.mark.parametrize("boxes, ends, corners, junctions", [
+    ([(20, 100, 380, 140)], 2, 0, 0),  # I
+    ([(20, 100, 220, 140), (180, 100, 220, 380)], 2, 1, 0),  # L
+    ([(20, 100, 380, 140), (180, 100, 220, 380)], 3, 0, 1),  # T
+    ([(20, 180, 380, 220), (180, 20, 220, 380)], 4, 0, 1),  # +
+])
+def test_corridor_graph_shapes(boxes, ends, corners, junctions):
+    g = corridor_graph(band((400, 400), boxes))
+    degrees = sorted(g.degree(i) for i in range(len(g.nodes)))
+    assert degrees.count(1) == ends
+    assert degrees.count(2) == corners
+    assert sum(d >= 3 for d in degrees) == junctions
+    assert 36 <= g.width <= 44
+    for a, b, length, poly in g.edges:
+        assert length >= np.hypot(*np.subtract(g.nodes[a], g.nodes[b])) - 1e-6
+
+
+def test_corridor_graph_dead_ends_sit_half_a_width_from_the_end():
+    g = corridor_graph(band((200, 400), [(20, 80, 380, 120)]))
+    xs = sorted(x for x, _ in g.nodes)
+    assert abs(xs[0] - 40) <= 12 and abs(xs[-1] - 360) <= 12
+
+
+def test_corridor_graph_loop_has_four_corners():
+    ring = band((400, 400), [(40, 40, 360, 80), (40, 320, 360, 360), (40, 40, 80, 360), (320, 40, 360, 360)])
+    g = corridor_graph(ring)
+    assert len(g.nodes) == 4 and all(g.degree(i) == 2 for i in range(4))
+    for x, y in g.nodes:
+        assert min(abs(x - 60), abs(x - 340)) <= 10 and min(abs(y - 60), abs(y - 340)) <= 10
+
+
+def test_corridor_graph_empty():
+    assert corridor_graph(np.zeros((10, 10), bool)).nodes == []
+
+
+@pytest.mark.parametrize("text, role", [
+    ("4.50 x 2.08m", "dimension"), ("14'9\" x 6'10\"", "dimension"), ("13'10° × 22'7*", "dimension"),
+    ("120 sq ft", "area"), ("9.4 m2", "area"), ("2504A", "number"), ("Ward 3", "name"), ("X-Ray", "name"),
+    ("Corridor 2600", "name"), ("3.50", "measure"),
+])
+def test_text_roles(text, role):
+    assert text_role(text) == role
+
+
+def box(text, x0, y0, x1, y1):
+    return TextBox(text, ((x0, y0), (x1, y0), (x1, y1), (x0, y1)), 0.99)
+
+
+def test_name_of_joins_lines_and_skips_dimensions():
+    name, number, at = name_of([box("Nurse", 100, 100, 140, 112), box("Station", 96, 115, 144, 127),
+                                box("3.20 x 4.10m", 90, 131, 150, 140), box("2504A", 104, 86, 136, 96)])
+    assert name == "Nurse Station" and number == "2504A"
+    assert 100 < at[1] < 127
+    assert name_of([box("2310", 0, 0, 30, 10)])[0] == "2310"
+    assert name_of([box("4.5 x 3m", 0, 0, 30, 10)]) == (None, None, None)
+
+
+def test_corridor_rules():
+    long_thin = Shape(width=50, elongation=12)
+    square = Shape(width=150, elongation=1.2)
+    assert is_corridor(None, long_thin, doors=5)
+    assert not is_corridor(None, square, doors=1)  # an unnamed store room
+    assert is_corridor("Corridor 2600", square, doors=1)  # named corridors are corridors
+    assert not is_corridor("Radiology", long_thin, doors=5)
+    assert is_corridor("2600", long_thin, doors=4)  # a bare number is no room name
+    shape = region_shape(band((100, 400), [(10, 30, 390, 70)]))
+    assert 36 <= shape.width <= 44 and shape.elongation > 8
+
+
+def test_build_map_on_hand_drawn_plan():
+    topo = build_map(two_rooms(), [box("Office", 40, 50, 70, 60)])
+    m = topo.map
+    assert len(m.nodes_of("room")) == 2 and len(m.nodes_of("door")) == 1
+    assert len(m.nodes_of("opening")) == 1
+    names = {n["name"] for n in m.nodes_of("room")}
+    assert names == {"Office", None}
+    indoor = [e for e in m.edges if e["kind"] == "indoor"]
+    assert len(indoor) == 2
+
+
+def test_build_map_rejects_bad_class_maps():
+    with pytest.raises(InvalidImageError, match="class map"):
+        build_map(np.zeros((4, 4, 3), np.uint8))
+    with pytest.raises(InvalidImageError, match="0..3"):
+        build_map(np.full((4, 4), 7, np.uint8))
+
+
+def test_build_map_without_rooms_is_empty():
+    topo = build_map(np.zeros((50, 50), np.uint8))
+    assert topo.map.nodes == [] and topo.map.edges == []

@@ -1,0 +1,73 @@
+import numpy as np
+import pytest
+from PIL import Image, ImageDraw, ImageFont
+
+from floortopo.errors import MissingDependencyError, UnknownComponentError
+from floortopo.ocr import TextBox, create_ocr, ocr_names
+from floortopo.ocr.base import OcrBackend
+from floortopo.ocr.tesseract import parse_tsv
+from floortopo.synth.render import FONT_DIR
+
+
+def rendered(text, size=(420, 120), at=(20, 40)):
+    img = Image.new("RGB", size, "white")
+    ImageDraw.Draw(img).text(at, text, fill="black", font=ImageFont.truetype(str(FONT_DIR / "DejaVuSans.ttf"), 26))
+    return np.asarray(img)
+
+
+def test_registry():
+    assert {"rapidocr", "tesseract", "none"} <= set(ocr_names())
+    with pytest.raises(UnknownComponentError, match="did you mean 'rapidocr'"):
+        create_ocr("rapidoc")
+    assert create_ocr("none").read(rendered("Radiology")) == []
+
+
+def test_rapidocr_reads_offline():
+    boxes = create_ocr("rapidocr").read(rendered("Radiology 2504A"))
+    assert [b.text for b in boxes] == ["Radiology 2504A"]
+    x, y = boxes[0].centre
+    assert 60 < x < 260 and 40 < y < 80
+
+
+class Recorder(OcrBackend):
+    """Finds one word at the middle of every tile it is shown."""
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        self.tiles = []
+
+    def _read(self, rgb):
+        self.tiles.append(rgb.shape)
+        h, w = rgb.shape[:2]
+        return [TextBox("word", ((w / 2 - 5, h / 2 - 5), (w / 2 + 5, h / 2 - 5), (w / 2 + 5, h / 2 + 5),
+                                 (w / 2 - 5, h / 2 + 5)), 0.9)]
+
+
+def test_large_plans_are_read_in_tiles_with_offsets():
+    r = Recorder(tile=100, overlap=20)
+    boxes = r.read(np.full((150, 250, 3), 255, np.uint8))
+    assert len(r.tiles) == 6 and all(max(t[:2]) <= 100 for t in r.tiles)
+    centres = sorted(b.centre for b in boxes)
+    assert centres[0] == (50.0, 50.0) and max(c[0] for c in centres) > 200
+
+
+def test_duplicates_from_overlapping_tiles_are_dropped():
+    from floortopo.ocr.base import _drop_duplicates
+
+    a = TextBox("Ward 3", ((100, 100), (160, 100), (160, 114), (100, 114)), 0.95)
+    b = TextBox("Ward", ((101, 100), (140, 100), (140, 114), (101, 114)), 0.80)  # the same, cut by a tile edge
+    c = TextBox("Lift", ((300, 100), (330, 100), (330, 114), (300, 114)), 0.90)
+    assert _drop_duplicates([b, a, c]) == [a, c]
+
+
+def test_tesseract_missing_binary_says_how_to_install():
+    with pytest.raises(MissingDependencyError, match="apt-get install tesseract-ocr"):
+        create_ocr("tesseract", binary="no-such-tesseract-binary").read(rendered("x"))
+
+
+def test_tesseract_tsv_lines():
+    tsv = ("level\tpage_num\tblock_num\tpar_num\tline_num\tword_num\tleft\ttop\twidth\theight\tconf\ttext\n"
+           "5\t1\t1\t1\t1\t1\t10\t20\t30\t10\t96\tNurse\n5\t1\t1\t1\t1\t2\t45\t20\t40\t10\t90\tStation\n"
+           "5\t1\t2\t1\t1\t1\t10\t60\t30\t10\t-1\t \n")
+    (b,) = parse_tsv(tsv)
+    assert b.text == "Nurse Station" and b.bounds == (10, 20, 85, 30) and b.score == pytest.approx(0.93)

@@ -1,0 +1,97 @@
+import json
+
+import networkx as nx
+import numpy as np
+import pytest
+
+from floortopo.config import load_config
+from floortopo.errors import ConfigError, UnknownComponentError
+from floortopo.evaluate import score_maps
+from floortopo.mapschema import validate
+from floortopo.pipeline import Pipeline
+from floortopo.synth import generate_plan
+
+
+@pytest.fixture(scope="module")
+def plan():
+    return generate_plan("hospital", seed=41)
+
+
+@pytest.fixture(scope="module")
+def result(plan):
+    return Pipeline.from_config("no-ocr").run(plan.image)
+
+
+def test_config_sources(tmp_path):
+    assert load_config(None).ocr == "rapidocr"
+    assert load_config("no-ocr").ocr == "none"
+    assert load_config({"graph": {"min_doors": 4}}).graph.min_doors == 4
+    (tmp_path / "c.toml").write_text('ocr = "none"\n[graph]\ncorner_angle = 50\n')
+    cfg = load_config(tmp_path / "c.toml")
+    assert cfg.ocr == "none" and cfg.graph.corner_angle == 50.0
+    (tmp_path / "c.json").write_text(json.dumps({"segmenter_params": {"max_gap": 70}}))
+    assert load_config(tmp_path / "c.json").segmenter_params == {"max_gap": 70}
+
+
+@pytest.mark.parametrize("cfg, message", [
+    ({"ocrr": "none"}, "unknown key 'ocrr'; valid keys: graph, ocr, ocr_params"),
+    ({"graph": {"min_door": 3}}, "unknown key 'min_door'; valid keys: close_fraction"),
+    ({"graph": {"min_doors": "three"}}, "'min_doors' must be int"),
+    ({"segmenter": 3}, "must be a name"),
+])
+def test_config_errors_list_valid_keys(cfg, message):
+    with pytest.raises(ConfigError, match=message):
+        load_config(cfg)
+
+
+def test_unknown_components():
+    with pytest.raises(UnknownComponentError, match="preset"):
+        load_config("fastest")
+    with pytest.raises(UnknownComponentError):
+        Pipeline.from_config(segmenter="cefrnn")
+    with pytest.raises(ConfigError, match="no parameter"):
+        Pipeline.from_config({"segmenter_params": {"gap": 3}})
+
+
+def test_run_maps_a_synthetic_plan(plan, result):
+    validate(json.loads(result.to_json()))
+    score = score_maps(result.map, plan.map)
+    assert score.rooms.tp >= 0.85 * score.rooms.truth and score.rooms.fp <= 0.1 * score.rooms.truth
+    assert score.doors.tp >= 0.8 * score.doors.truth
+    assert len(result.map.nodes_of("corridor")) >= 1 and result.map.nodes_of("intersection")
+    kinds = {e["kind"] for e in result.map.edges}
+    assert kinds == {"indoor", "branch", "trunk"}
+    assert result.segmentation.shape == plan.mask.shape
+    assert isinstance(result.graph, nx.Graph) and result.graph.number_of_nodes() == len(result.map.nodes)
+    assert {"segment", "ocr", "rooms", "intersections"} <= set(result.timings)
+
+
+def test_inputs_in_every_form(plan):
+    from PIL import Image
+
+    pipe = Pipeline.from_config("no-ocr")
+    a = pipe.run(plan.image).map.to_dict()
+    b = pipe.run(Image.fromarray(plan.image)).map.to_dict()
+    assert a == b
+
+
+def test_save_formats(result, tmp_path):
+    result.save(tmp_path / "m.json")
+    result.save(tmp_path / "m.graphml")
+    result.save(tmp_path / "m.geojson")
+    validate(json.loads((tmp_path / "m.json").read_text()))
+    g = nx.read_graphml(tmp_path / "m.graphml")
+    assert g.number_of_nodes() == len(result.map.nodes)
+    geo = json.loads((tmp_path / "m.geojson").read_text())
+    assert geo["type"] == "FeatureCollection" and "pixels" in geo["properties"]["coordinates"]
+    kinds = {f["geometry"]["type"] for f in geo["features"]}
+    assert kinds == {"Polygon", "Point", "LineString"}
+    with pytest.raises(ConfigError, match="cannot save"):
+        result.save(tmp_path / "m.xml")
+    assert not (tmp_path / "m.xml").exists()
+
+
+def test_overlay(result, plan):
+    pic = result.overlay()
+    assert pic.shape == plan.image.shape and pic.dtype == np.uint8
+    assert not np.array_equal(pic, plan.image)
