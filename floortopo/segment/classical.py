@@ -53,9 +53,12 @@ class ClassicalSegmenter(Segmenter):
             ink = _rotate(ink.astype(np.uint8), angle, cv2.INTER_NEAREST) > 0
         thickness = self.wall_thickness or measure_wall_thickness(ink)
         walls = wall_mask(ink, thickness, min_length=self.min_wall_length)
-        windows = _between_walls(window_bands(ink, thickness), walls & ~window_bands(ink, thickness), thickness)
-        walls &= ~windows
         max_gap = self.max_gap or max(80.0, 9 * thickness)
+        three = window_bands(ink, thickness)
+        two = window_bands(ink, thickness, min_runs=2) & ~three
+        windows = _between_walls(three, walls & ~three, thickness) | \
+            _between_walls(two, walls & ink & ~two, thickness, max_length=max_gap)
+        walls &= ~windows
         doors, gap_windows = bridge_gaps(walls | windows, ink, thickness, max_gap=max_gap)
         out = np.zeros(rgb.shape[:2], np.uint8)
         out[walls] = WALL
@@ -153,13 +156,16 @@ def wall_mask(ink: np.ndarray, thickness: float, *, min_length: float = 40.0) ->
     r = max(1, int(round(thickness * 0.3)))
     thick = cv2.morphologyEx(filled, cv2.MORPH_OPEN, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1,) * 2))
     length = int(max(min_length, 4 * thickness))
-    k = max(2, int(np.ceil(thickness * 0.6)))  # strokes thinner than ~0.6 wall (door leaves, text) go
+    # strokes thinner than ~0.6 of a thin-line plan's walls (door leaves, text) go
+    k = max(2, int(np.ceil(thickness * 0.6)))
     core = cv2.morphologyEx(filled, cv2.MORPH_OPEN, np.ones((k, k), np.uint8)) if thickness < 6 else thick
     lines = np.zeros_like(filled)
     for se in _line_elements(length):
         lines |= cv2.morphologyEx(core, cv2.MORPH_OPEN, se)
     # thick ink counts where it joins the long-line network (junctions, curved walls), or is itself large
-    walls = lines | _reconstruct(thick & cv2.dilate(filled, np.ones((3, 3), np.uint8)), lines)
+    # in thin-line plans only pieces as wide as the walls count (leaves and arcs are about as thin)
+    body = core if thickness < 6 else thick
+    walls = lines | _reconstruct(body & cv2.dilate(filled, np.ones((3, 3), np.uint8)), lines)
     return _drop_small(walls.astype(bool), min_area=max(40.0, 6 * thickness * thickness))
 
 
@@ -194,11 +200,12 @@ def _drop_small(mask: np.ndarray, min_area: float) -> np.ndarray:
     return keep[labels]
 
 
-def window_bands(ink: np.ndarray, thickness: float) -> np.ndarray:
-    """Window symbols: three or more thin lines running along the wall inside one wall-wide band.
+def window_bands(ink: np.ndarray, thickness: float, *, min_runs: int = 3) -> np.ndarray:
+    """Window symbols: ``min_runs`` or more thin lines running along the wall in one wall-wide band.
 
     A solid wall reads as one run of ink across the band, an outline or hatched wall as two (the
-    hatching is not along the wall), a window as its frame plus one or two glazing lines.
+    hatching is not along the wall), a window as its frame plus one or two glazing lines — or, in
+    plans like R3D's, as just two lines between solid walls (see :func:`_between_walls`).
     """
     import cv2
 
@@ -213,7 +220,7 @@ def window_bands(ink: np.ndarray, thickness: float) -> np.ndarray:
         runs = cv2.boxFilter(starts, -1, (1, band), normalize=False, borderType=cv2.BORDER_CONSTANT)
         solid = cv2.boxFilter(lines.astype(np.float32), -1, (1, band), normalize=True,
                               borderType=cv2.BORDER_CONSTANT)
-        cand = (runs >= 3) & (solid < 0.75)
+        cand = (runs >= min_runs) & (solid < 0.75)
         cand = cv2.morphologyEx(cand.astype(np.uint8), cv2.MORPH_OPEN, np.ones((1, length), np.uint8))
         cand = cv2.dilate(cand, np.ones((band // 2 * 2 + 1, 1), np.uint8)) & \
             cv2.dilate(lines, np.ones((3, 1), np.uint8))
@@ -249,8 +256,10 @@ def _wall_across(walls: np.ndarray, col: int, y: int, gh: int, sign: int, reach:
     return bool(walls[rows, col].any())
 
 
-def _between_walls(bands: np.ndarray, walls: np.ndarray, thickness: float) -> np.ndarray:
-    """Keep bands that sit in a wall line: wall continues at both ends along the band's long axis."""
+def _between_walls(bands: np.ndarray, walls: np.ndarray, thickness: float, *,
+                   max_length: float = np.inf) -> np.ndarray:
+    """Keep bands up to ``max_length`` long that sit in a wall line: ``walls`` continues at both
+    ends along the band's long axis (pass solid walls only to demand solid flanks)."""
     import cv2
 
     n, labels, stats, _ = cv2.connectedComponentsWithStats(bands.astype(np.uint8), connectivity=8)
@@ -259,13 +268,13 @@ def _between_walls(bands: np.ndarray, walls: np.ndarray, thickness: float) -> np
     h, w = walls.shape
     for i in range(1, n):
         x, y, bw, bh, _ = stats[i]
-        if max(bw, bh) < 2 * thickness or min(bw, bh) > 2 * thickness + 8:
+        if max(bw, bh) < 2 * thickness or max(bw, bh) > max_length or min(bw, bh) > 2 * thickness + 8:
             continue
         if bw >= bh:
             ends = walls[y:y + bh, max(0, x - reach):x], walls[y:y + bh, x + bw:min(w, x + bw + reach)]
         else:
             ends = walls[max(0, y - reach):y, x:x + bw], walls[y + bh:min(h, y + bh + reach), x:x + bw]
-        keep[i] = all(e.size and e.mean() > 0.25 for e in ends)
+        keep[i] = all(e.size and e.mean() > 0.5 for e in ends)
     return keep[labels]
 
 
