@@ -56,3 +56,27 @@ def test_classical_handles_skew():
     straight = scores(confusion(to_paper_classes(seg.segment(plan.image)), to_paper_classes(plan.mask)))
     skewed = scores(confusion(to_paper_classes(seg.segment(rotated)), to_paper_classes(truth)))
     assert skewed["iou"][1] > 0.75 and skewed["iou"][2] > straight["iou"][2] - 0.15, (straight, skewed)
+
+
+
+def test_plugins_register_by_entry_point(monkeypatch):
+    import importlib.metadata as md
+
+    from floortopo.segment.base import Segmenter
+
+    class Dark(Segmenter):
+        name = "dark"
+
+        def __init__(self, *, level: int = 128):
+            self.level = level
+
+        def _segment(self, rgb):
+            return (rgb.mean(axis=2) < self.level).astype(np.uint8)
+
+    sys.modules["fake_plugin"] = type(sys)("fake_plugin")
+    sys.modules["fake_plugin"].Dark = Dark
+    ep = md.EntryPoint(name="dark", value="fake_plugin:Dark", group="floortopo.segmenters")
+    monkeypatch.setattr(md, "entry_points", lambda group=None: [ep] if group == "floortopo.segmenters" else [])
+    assert "dark" in [s["name"] for s in list_segmenters()]
+    seg = create_segmenter("dark", level=100)
+    check_segmenter(seg)

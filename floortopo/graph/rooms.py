@@ -16,8 +16,30 @@ class Region:
     bbox: tuple  # (x, y, w, h)
 
 
-def label_rooms(free: np.ndarray, *, min_area: float = 100.0, simplify: float = 1.5):
+def building_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
+    """The building's silhouette: walls and openings closed over gaps up to ~``radius`` px, holes filled.
+
+    Free space outside it is the outside, so a room behind a gap the segmenter missed in an outer
+    wall (a window drawn as two faint lines, say) still counts as a room.
+    """
+    import cv2
+
+    if not barrier.any():
+        return np.zeros(barrier.shape, bool)
+    k = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * radius + 1,) * 2)
+    pad = radius + 2
+    closed = cv2.morphologyEx(np.pad(barrier.astype(np.uint8), pad), cv2.MORPH_CLOSE, k)[pad:-pad, pad:-pad]
+    outside = exterior_mask(closed == 0)
+    return ~outside
+
+
+def label_rooms(free: np.ndarray, *, min_area: float = 100.0, simplify: float = 1.5, footprint=None,
+                max_open: float = 0.25):
     """Label enclosed free space; the outside (regions touching the image border) is label 0.
+
+    With a ``footprint`` (see :func:`building_footprint`), free space outside it is the outside, and
+    regions with more than ``max_open`` of their outline on the footprint's edge (a notch of the
+    building closed over, not a room) are dropped.
 
     Returns ``(labels, regions)``: (H, W) int32 labels 1..n (0 = wall, door, outside or speck) and a
     list of :class:`Region`. Uses ``cv2.connectedComponentsWithStats`` (4-connectivity, as the paper:
@@ -26,6 +48,8 @@ def label_rooms(free: np.ndarray, *, min_area: float = 100.0, simplify: float = 
     import cv2
 
     free = np.asarray(free, bool)
+    if footprint is not None:
+        free = free & footprint
     n, labels, stats, cents = cv2.connectedComponentsWithStats(free.astype(np.uint8), connectivity=4,
                                                                ltype=cv2.CV_32S)
     border = np.zeros(n, bool)
@@ -33,12 +57,25 @@ def label_rooms(free: np.ndarray, *, min_area: float = 100.0, simplify: float = 
         border[np.unique(edge)] = True
     keep = (~border) & (stats[:, cv2.CC_STAT_AREA] >= min_area)
     keep[0] = False
+    if footprint is not None:
+        keep &= _open_fraction(labels, n, footprint) <= max_open
     new_ids = np.zeros(n, np.int32)
     new_ids[keep] = np.arange(1, keep.sum() + 1)
     relabelled = new_ids[labels]
     regions = [describe_region(relabelled, int(new_ids[old]), tuple(int(v) for v in stats[old][:4]),
                                simplify=simplify) for old in np.flatnonzero(keep)]
     return relabelled, regions
+
+
+def _open_fraction(labels: np.ndarray, n: int, footprint: np.ndarray) -> np.ndarray:
+    """Per label: the share of its outline pixels that touch the outside of the footprint."""
+    import cv2
+
+    edge = (labels > 0) & (cv2.erode((labels > 0).astype(np.uint8), np.ones((3, 3), np.uint8)) == 0)
+    near_out = cv2.dilate((~footprint).astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
+    total = np.bincount(labels[edge], minlength=n).astype(float)
+    opened = np.bincount(labels[edge & near_out], minlength=n)
+    return np.divide(opened, total, out=np.zeros(n), where=total > 0)
 
 
 def describe_region(labels: np.ndarray, label: int, bbox: tuple | None = None, *, simplify: float = 1.5) -> Region:

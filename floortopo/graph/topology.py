@@ -11,7 +11,7 @@ from ..mapschema import FloorMap
 from .corridors import is_corridor, merge_corridor_pieces, region_shape
 from .doors import find_doors
 from .masks import denoise
-from .rooms import exterior_mask, label_rooms
+from .rooms import building_footprint, label_rooms
 from .semantic import name_of, room_texts
 from .skeleton import corridor_graph
 
@@ -25,6 +25,7 @@ class GraphOptions:
     min_room_area: float = 100.0  # px; rooms below max(this, (room_fraction * thickness)^2) are specks
     room_fraction: float = 3.0
     relative_min_area: float = 0.05  # ...and below this fraction of the median room area
+    footprint_gap: float = 6.0  # outer-wall gaps up to this many wall thicknesses still enclose rooms
     min_elongation: float = 4.0  # corridor shape rule
     min_doors: int = 3
     corner_angle: float = 40.0  # degrees of turn that make a corridor corner
@@ -52,12 +53,14 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     masks = denoise(classes, close_fraction=options.close_fraction, min_door_fraction=options.min_door_fraction)
     lap("denoise")
     min_area = max(options.min_room_area, (options.room_fraction * masks.thickness) ** 2)
-    labels, regions = label_rooms(masks.free, min_area=min_area)
+    footprint = building_footprint(~masks.free, int(round(options.footprint_gap * masks.thickness)))
+    labels, regions = label_rooms(masks.free, min_area=min_area, footprint=footprint)
     if regions:  # boxes of furniture drawn as heavy as walls are far smaller than the plan's rooms
         typical = float(np.median([r.area for r in regions]))
         if options.relative_min_area * typical > min_area:
-            labels, regions = label_rooms(masks.free, min_area=options.relative_min_area * typical)
-    outside = exterior_mask(masks.free)
+            labels, regions = label_rooms(masks.free, min_area=options.relative_min_area * typical,
+                                          footprint=footprint)
+    outside = masks.free & ~footprint
     lap("rooms")
     doors = find_doors(masks.door, masks.window, labels, outside)
     lap("doors")

@@ -1,0 +1,72 @@
+"""Per-stage time and peak memory of the pipeline on plans from 0.25 to 16 megapixels.
+
+    python benchmarks/stage_timing.py [--sizes 0.25,1,4,16] [--segmenter classical]
+
+Each size runs in a fresh process (so peak RSS is that run's): a synthetic hospital plan is scaled
+to the size, segmented, then mapped (OCR off: it is timed by the OCR benchmark of its own). The
+graph stages' target is <= 100 ms per megapixel on 2 cores, growing linearly.
+Writes benchmarks/results/stage_timing.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+RESULTS = Path(__file__).parent / "results"
+GRAPH_STAGES = ("denoise", "rooms", "doors", "names", "corridors", "intersections", "edges")
+
+CHILD = r"""
+import json, resource, sys, time
+import cv2, numpy as np
+from floortopo.pipeline import Pipeline
+from floortopo.synth import generate_plan
+mp, segmenter = float(sys.argv[1]), sys.argv[2]
+plan = generate_plan("hospital", seed=4242)
+h, w = plan.mask.shape
+scale = (mp * 1e6 / (h * w)) ** 0.5
+image = cv2.resize(plan.image, (int(w * scale), int(h * scale)), interpolation=cv2.INTER_LINEAR)
+pipe = Pipeline.from_config(segmenter=segmenter, ocr="none")
+pipe.run(image[:64, :64])  # imports and first-call costs out of the way
+t0 = time.perf_counter()
+result = pipe.run(image)
+total = time.perf_counter() - t0
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+print(json.dumps({"mp": image.shape[0] * image.shape[1] / 1e6, "total": total, "peak_mib": peak,
+                  "rooms": len(result.map.nodes_of("room")), **result.timings}))
+"""
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--sizes", default="0.25,1,4,16")
+    ap.add_argument("--segmenter", default="classical")
+    args = ap.parse_args()
+    rows = []
+    for mp in args.sizes.split(","):
+        out = subprocess.run([sys.executable, "-c", CHILD, mp, args.segmenter], capture_output=True, text=True)
+        if out.returncode != 0:
+            raise SystemExit(out.stderr)
+        row = json.loads(out.stdout.strip().splitlines()[-1])
+        row["graph"] = sum(row[k] for k in GRAPH_STAGES)
+        rows.append(row)
+        print(f"{row['mp']:.2f} MP: segment {row['segment']:.2f} s, graph {row['graph']:.2f} s "
+              f"({row['graph'] / row['mp'] * 1000:.0f} ms/MP), peak {row['peak_mib']:.0f} MiB")
+    lines = ["# Per-stage time and peak memory", "",
+             f"`python benchmarks/stage_timing.py --sizes {args.sizes} --segmenter {args.segmenter}`; one fresh "
+             "process per size, 2-core machine, OCR off. Times in ms; graph = sum of the graph stages.", "",
+             "| MP | segment | " + " | ".join(GRAPH_STAGES) + " | graph | graph ms/MP | peak RSS MiB | rooms |",
+             "|---" * (len(GRAPH_STAGES) + 6) + "|"]
+    for r in rows:
+        stages = " | ".join(f"{r[k] * 1000:.0f}" for k in GRAPH_STAGES)
+        lines.append(f"| {r['mp']:.2f} | {r['segment'] * 1000:.0f} | {stages} | {r['graph'] * 1000:.0f} | "
+                     f"{r['graph'] / r['mp'] * 1000:.0f} | {r['peak_mib']:.0f} | {r['rooms']} |")
+    RESULTS.mkdir(exist_ok=True)
+    (RESULTS / "stage_timing.md").write_text("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    main()
