@@ -30,7 +30,7 @@ h, w = plan.mask.shape
 scale = (mp * 1e6 / (h * w)) ** 0.5
 image = cv2.resize(plan.image, (int(w * scale), int(h * scale)), interpolation=cv2.INTER_LINEAR)
 pipe = Pipeline.from_config(segmenter=segmenter, ocr="none")
-pipe.run(image[:64, :64])  # imports and first-call costs out of the way
+pipe.run(cv2.resize(plan.image, (w // 2, h // 2)))  # imports and first-call costs out of the way
 t0 = time.perf_counter()
 result = pipe.run(image)
 total = time.perf_counter() - t0

@@ -26,11 +26,19 @@ def building_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
 
     if not barrier.any():
         return np.zeros(barrier.shape, bool)
-    k = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * radius + 1,) * 2)
-    pad = radius + 2
-    closed = cv2.morphologyEx(np.pad(barrier.astype(np.uint8), pad), cv2.MORPH_CLOSE, k)[pad:-pad, pad:-pad]
-    outside = exterior_mask(closed == 0)
-    return ~outside
+    # the silhouette is coarse: close at a scale where the kernel is ~8 px, then scale back up
+    f = max(1, radius // 8)
+    h, w = barrier.shape
+    small = cv2.resize(barrier.astype(np.uint8), (max(1, w // f), max(1, h // f)), interpolation=cv2.INTER_AREA) > 0 \
+        if f > 1 else barrier
+    r = max(1, radius // f)
+    k = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1,) * 2)
+    pad = r + 2
+    closed = cv2.morphologyEx(np.pad(small.astype(np.uint8), pad), cv2.MORPH_CLOSE, k)[pad:-pad, pad:-pad]
+    inside = (~exterior_mask(closed == 0)).astype(np.uint8)
+    if f > 1:
+        inside = cv2.resize(inside, (w, h), interpolation=cv2.INTER_NEAREST)
+    return (inside > 0) | barrier
 
 
 def label_rooms(free: np.ndarray, *, min_area: float = 100.0, simplify: float = 1.5, footprint=None,

@@ -19,17 +19,11 @@ class SkeletonGraph:
         return sum((a == i) + (b == i) for a, b, _, _ in self.edges)
 
 
-def corridor_width(mask: np.ndarray, skeleton: np.ndarray | None = None) -> float:
-    """Median width of a corridor: twice the distance to its walls along its skeleton."""
-    import cv2
+def corridor_width(mask: np.ndarray) -> float:
+    """Typical width of a corridor region (twice the median distance-transform ridge), in px."""
+    from .corridors import region_shape
 
-    dist = cv2.distanceTransform(np.pad(mask.astype(np.uint8), 1), cv2.DIST_L2, 5)[1:-1, 1:-1]
-    if skeleton is None:
-        from skimage.morphology import skeletonize
-
-        skeleton = skeletonize(mask)
-    values = dist[skeleton]
-    return float(2 * np.median(values)) if values.size else 0.0
+    return region_shape(mask).width
 
 
 def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle: float = 40.0) -> SkeletonGraph:
@@ -53,15 +47,25 @@ def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle
     # a one-pixel frame of background, so the distance transform always has a wall to measure to
     crop = np.pad(mask[ys.min():ys.max() + 1, xs.min():xs.max() + 1], 1)
     y0, x0 = ys.min() - 1, xs.min() - 1
+    w = float(width) if width else corridor_width(crop)
+    # wide corridors (large scans) are traced at a scale where they are ~16 px wide: the skeleton's
+    # cost grows with pixels, its answer is only needed to a fraction of the width
+    f = max(1, int(w // 16))
+    if f > 1:
+        import cv2
+
+        crop = cv2.resize(crop.astype(np.uint8), (crop.shape[1] // f, crop.shape[0] // f),
+                          interpolation=cv2.INTER_AREA) > 0
     skel = skeletonize(crop)
-    w = float(width) if width else corridor_width(crop, skel)
     nodes, edges = _trace(skel)
-    graph = SkeletonGraph(nodes, edges, w)
-    _prune(graph, w)
-    _split_corners(graph, corner_angle, w)
-    _merge_close(graph, w)
-    graph.nodes = [(x + x0, y + y0) for x, y in graph.nodes]
-    graph.edges = [(a, b, length, [[px + x0, py + y0] for px, py in poly]) for a, b, length, poly in graph.edges]
+    graph = SkeletonGraph(nodes, edges, w / f)
+    _prune(graph, w / f)
+    _split_corners(graph, corner_angle, w / f)
+    _merge_close(graph, w / f)
+    graph.width = w
+    graph.nodes = [(x * f + x0, y * f + y0) for x, y in graph.nodes]
+    graph.edges = [(a, b, length * f, [[px * f + x0, py * f + y0] for px, py in poly])
+                   for a, b, length, poly in graph.edges]
     return graph
 
 
@@ -79,17 +83,18 @@ def _trace(skel: np.ndarray):
 
     deg = _neighbours(skel)
     node_px = skel & (deg != 2)
-    n_nodes, node_lab = cv2.connectedComponents(node_px.astype(np.uint8), connectivity=8)
-    nodes = []
-    for i in range(1, n_nodes):
-        ys, xs = np.nonzero(node_lab == i)
-        nodes.append((float(xs.mean()), float(ys.mean())))
+    n_nodes, node_lab, _, cents = cv2.connectedComponentsWithStats(node_px.astype(np.uint8), connectivity=8)
+    nodes = [(float(cx), float(cy)) for cx, cy in cents[1:]]
     chain_px = skel & (deg == 2)
     n_chain, chain_lab = cv2.connectedComponents(chain_px.astype(np.uint8), connectivity=8)
     h, w = skel.shape
     edges = []
+    ys, xs = np.nonzero(chain_lab)
+    order = np.argsort(chain_lab[ys, xs], kind="stable")
+    ys, xs = ys[order], xs[order]
+    bounds = np.searchsorted(chain_lab[ys, xs], np.arange(1, n_chain + 1))
     for c in range(1, n_chain):
-        pts = np.argwhere(chain_lab == c)
+        pts = np.stack([ys[bounds[c - 1]:bounds[c]], xs[bounds[c - 1]:bounds[c]]], axis=1)
         ends = _chain_ends(pts, node_lab, h, w)
         path = _order(pts)
         if len(ends) == 0:  # a closed ring with no junction: anchor it on one of its pixels
@@ -105,12 +110,13 @@ def _trace(skel: np.ndarray):
         poly = [list(nodes[a])] + [[float(p[1]), float(p[0])] for p in path] + [list(nodes[b])]
         edges.append((a, b, _polyline_length(poly), poly))
     # node clusters touching each other directly, with no chain between
-    for i in range(len(nodes[:n_nodes - 1])):
-        ring = cv2.dilate((node_lab == i + 1).astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
-        for j in np.unique(node_lab[ring]):
-            if j > i + 1:
-                edges.append((i, int(j) - 1, float(np.hypot(*np.subtract(nodes[i], nodes[j - 1]))),
-                              [list(nodes[i]), list(nodes[j - 1])]))
+    grown = cv2.dilate(node_lab.astype(np.float32), np.ones((3, 3), np.uint8)).astype(np.int32)
+    touching = {(int(a), int(b)) for a, b in zip(node_lab[(grown != node_lab) & (node_lab > 0)],
+                                                 grown[(grown != node_lab) & (node_lab > 0)]) if b > 0}
+    for a, b in sorted(touching):
+        if a < b:
+            i, j = a - 1, b - 1
+            edges.append((i, j, float(np.hypot(*np.subtract(nodes[i], nodes[j]))), [list(nodes[i]), list(nodes[j])]))
     return nodes, edges
 
 
