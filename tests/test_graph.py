@@ -138,7 +138,10 @@ def test_corridor_rules():
     assert is_corridor(None, long_thin, doors=5)
     assert not is_corridor(None, square, doors=1)  # an unnamed store room
     assert is_corridor("Corridor 2600", square, doors=1)  # named corridors are corridors
-    assert not is_corridor("Radiology", long_thin, doors=5)
+    assert not is_corridor("Radiology", Shape(width=60, elongation=5), doors=5)
+    # far longer and thinner than any room: a room merged into a corridor lent it its name
+    assert is_corridor("Radiology", Shape(width=40, elongation=30), doors=5)
+    assert is_corridor("Carridor 5400", square, doors=1)  # an OCR slip is still a corridor
     assert is_corridor("2600", long_thin, doors=4)  # a bare number is no room name
     shape = region_shape(band((100, 400), [(10, 30, 390, 70)]))
     assert 36 <= shape.width <= 44 and shape.elongation > 8

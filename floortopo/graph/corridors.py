@@ -30,11 +30,14 @@ def region_shape(region_mask: np.ndarray) -> Shape:
 
 def is_corridor(name: str | None, shape: Shape, doors: int, *, min_elongation: float = 4.0,
                 min_doors: int = 3) -> bool:
-    """A named corridor ("Corridor 2600", "Hall") is one; another name (not just a room number)
-    makes a room; an unnamed space is a corridor when it is long and thin and serves several doors.
+    """A named corridor ("Corridor 2600", "Hall") is one, and so is a very long, thin space serving
+    several doors whatever its text; otherwise a name (not just a room number) makes a room, and an
+    unnamed space is a corridor when it is long and thin and serves several doors.
     """
     if is_corridor_name(name):
         return True
+    if shape.elongation >= 3 * min_elongation and doors >= min_doors:
+        return True  # no room is that long and thin: a name in it came with a room merged into it
     if name and text_role(name) == "name":
         return False
     long_and_thin = shape.elongation >= min_elongation and doors >= min_doors

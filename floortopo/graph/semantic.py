@@ -91,4 +91,13 @@ def _main_block(names: list) -> list:
 
 
 def is_corridor_name(name: str | None) -> bool:
-    return bool(name) and bool(CORRIDOR_WORDS.search(name))
+    """"Corridor 2600", "Hall", "Passage B" — and OCR slips such as "Carridor" (close matches)."""
+    import difflib
+
+    if not name:
+        return False
+    if CORRIDOR_WORDS.search(name):
+        return True
+    words = re.findall(r"[a-z]{5,}", name.lower())
+    return any(difflib.get_close_matches(w, ("corridor", "hallway", "passage", "walkway"), n=1, cutoff=0.75)
+               for w in words)

@@ -26,12 +26,14 @@ def corridor_width(mask: np.ndarray) -> float:
     return region_shape(mask).width
 
 
-def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle: float = 40.0) -> SkeletonGraph:
+def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle: float = 40.0,
+                   wide_ratio: float = 1.6) -> SkeletonGraph:
     """Skeletonise a corridor region and reduce it to a graph of intersections.
 
     Spurs shorter than the corridor width are pruned (the forks a skeleton grows into corners),
-    chains are split where they turn by more than ``corner_angle`` degrees, and nodes closer than
-    the width are merged.
+    chains running through space wider than ``wide_ratio`` corridor widths are cut (a room the
+    corridor leaked into through a missed door) keeping the longest connected part, chains are split
+    where they turn by more than ``corner_angle`` degrees, and nodes closer than the width are merged.
 
     Parameters
     ----------
@@ -60,6 +62,8 @@ def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle
     nodes, edges = _trace(skel)
     graph = SkeletonGraph(nodes, edges, w / f)
     _prune(graph, w / f)
+    if _drop_wide(graph, crop, w / f, max_ratio=wide_ratio):
+        _prune(graph, w / f)
     _split_corners(graph, corner_angle, w / f)
     _merge_close(graph, w / f)
     graph.width = w
@@ -175,6 +179,31 @@ def _prune(g: SkeletonGraph, width: float) -> None:
         if not changed:
             changed = _join_degree_two(g)
     _drop_unused_nodes(g)
+
+
+def _drop_wide(g: SkeletonGraph, mask: np.ndarray, width: float, *, max_ratio: float) -> bool:
+    """Cut chains whose median local width exceeds ``max_ratio`` widths; keep the longest component."""
+    import cv2
+    import networkx as nx
+
+    dist = cv2.distanceTransform(np.pad(mask.astype(np.uint8), 1), cv2.DIST_L2, 5)[1:-1, 1:-1]
+    h, w = mask.shape
+
+    def local_width(poly):
+        pts = np.clip(np.round(np.asarray(poly)).astype(int), 0, [w - 1, h - 1])
+        return 2 * float(np.median(dist[pts[:, 1], pts[:, 0]]))
+
+    kept = [e for e in g.edges if local_width(e[3]) <= max_ratio * width]
+    if not kept:
+        return False
+    net = nx.MultiGraph()
+    for k, (a, b, length, _) in enumerate(kept):
+        net.add_edge(a, b, key=k, length=length)
+    best = max(nx.connected_components(net), key=lambda c: net.subgraph(c).size(weight="length"))
+    new_edges = [e for e in kept if e[0] in best]
+    changed = len(new_edges) != len(g.edges)
+    g.edges = new_edges
+    return changed
 
 
 def _join_degree_two(g: SkeletonGraph) -> bool:
