@@ -58,6 +58,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the counts as JSON")
     p.set_defaults(func=_eval)
 
+    p = sub.add_parser("train", help="train a neural segmenter",
+                       description="Train a network; writes model.safetensors, config.json, optimizer.pt, "
+                                   "state.json, log.csv and log.png into --out. Validation uses the last tenth "
+                                   "of the training data (never a test split).")
+    p.add_argument("--model", required=True, help="cefrn, unetpp, unet3p, dfpr or deeplabv3p")
+    p.add_argument("--data", required=True, help="comma-separated: r3d:PATH (train split), synth:hospital:N, "
+                                                 "synth:residential:N")
+    p.add_argument("--out", required=True, help="checkpoint folder")
+    p.add_argument("--recipe", default="paper", help="paper (default: 512x512, batch 1, Adam 1e-4, 40k steps) or cpu")
+    p.add_argument("--steps", type=int, help="override the recipe's number of steps")
+    p.add_argument("--val-every", type=int, default=200)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--threads", type=int, help="torch CPU threads")
+    p.add_argument("--resume", action="store_true", help="continue from the checkpoint in --out")
+    p.set_defaults(func=_train)
+
     p = sub.add_parser("segmenters", help="list the available segmenters")
     p.add_argument("--json", action="store_true", help="print [{name, params, weights, description}] as JSON")
     p.set_defaults(func=_segmenters)
@@ -131,6 +147,20 @@ def _eval(args) -> int:
     else:
         print(f"{len(pairs)} plan(s)")
         print(total.table())
+    return 0
+
+
+def _train(args) -> int:
+    from .segment.neural import MODELS
+    from .errors import UnknownComponentError
+
+    if args.model not in MODELS:
+        raise UnknownComponentError("model", args.model, MODELS)
+    from .segment.neural.train import train
+
+    out = train(model_name=args.model, data=args.data, out=args.out, recipe=args.recipe, steps=args.steps,
+                val_every=args.val_every, seed=args.seed, resume=args.resume, threads=args.threads)
+    print(f"checkpoint in {out}")
     return 0
 
 

@@ -13,10 +13,17 @@ from ..errors import ConfigError, UnknownComponentError
 ENTRY_POINT_GROUP = "floortopo.segmenters"
 
 #: name -> (import string, description, weights file or None); metadata here so listing is cheap
+_NEURAL = "floortopo.segment.neural.segmenter:"
+_NEURAL_PARAMS = ["weights", "runtime", "tile", "overlap"]
 BUILTIN = {
     "classical": ("floortopo.segment.classical:ClassicalSegmenter",
                   "Classical CV: ink binarisation, wall-thickness filters, gap bridging for doors, "
                   "window symbols told apart. Needs no weights.", None),
+    "cefrn": (_NEURAL + "CEFRNSegmenter", "CEFRN (torch; 4.40 M parameters).", "cefrn"),
+    "unetpp": (_NEURAL + "UNetPPSegmenter", "UNet++ baseline (torch).", "unetpp"),
+    "unet3p": (_NEURAL + "UNet3PSegmenter", "UNet3+ baseline (torch).", "unet3p"),
+    "dfpr": (_NEURAL + "DFPRSegmenter", "DFPR-like multi-task baseline, VGG-16 (torch).", "dfpr"),
+    "deeplabv3p": (_NEURAL + "DeepLabV3PSegmenter", "DeepLabV3+, ResNet-101 (torch).", "deeplabv3p"),
 }
 
 
@@ -48,11 +55,21 @@ def create_segmenter(name: str, **params):
 
 
 def list_segmenters() -> list[dict]:
-    """``[{"name", "params", "weights", "description"}]`` for every registered segmenter."""
+    """``[{"name", "params", "weights", "description"}]`` for every registered segmenter.
+
+    ``weights`` is the shipped weights folder, or None (none needed, or none shipped). Neural
+    entries are described from metadata, so listing imports no torch.
+    """
+    from pathlib import Path
+
+    shipped = Path(__file__).resolve().parents[1] / "weights"
     out = []
     for name, (target, description, weights) in sorted(_registry().items()):
-        params = None
-        if name in BUILTIN and "torch" not in description.lower():
-            params = segmenter_class(name).param_names()
+        if target.startswith(_NEURAL):
+            params = list(_NEURAL_PARAMS)
+            folder = shipped / weights
+            weights = str(folder) if (folder / "model.safetensors").is_file() else None
+        else:
+            params = segmenter_class(name).param_names() if name in BUILTIN else None
         out.append({"name": name, "params": params, "weights": weights, "description": description})
     return out

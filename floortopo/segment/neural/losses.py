@@ -1,0 +1,54 @@
+"""Losses: the recall loss of eq. (5), cross-entropy, and the deep-supervision sum."""
+
+from __future__ import annotations
+
+import torch
+import torch.nn.functional as F
+
+
+def recall_weights(pred: torch.Tensor, target: torch.Tensor, classes: int) -> torch.Tensor:
+    """Per class, its false-negative rate FN / (TP + FN) on this batch (0 for absent classes).
+
+    Not differentiated: the weights come from the current predictions (Tian et al. 2021).
+    """
+    with torch.no_grad():
+        w = torch.zeros(classes, device=target.device)
+        for c in range(classes):
+            truth = target == c
+            n = truth.sum()
+            if n > 0:
+                w[c] = ((pred != c) & truth).sum().float() / n.float()
+    return w
+
+
+def recall_loss(logp: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """Cross-entropy with each pixel weighted by its true class's current false-negative rate.
+
+    ``logp`` are log-probabilities (N, C, H, W); ``target`` class indices (N, H, W).
+    """
+    w = recall_weights(logp.argmax(1), target, logp.shape[1])
+    nll = F.nll_loss(logp, target, reduction="none")
+    return (w[target] * nll).mean()
+
+
+def cross_entropy(logp: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    return F.nll_loss(logp, target)
+
+
+LOSSES = {"recall": recall_loss, "ce": cross_entropy}
+
+
+def supervised_loss(model, logp: torch.Tensor, target: torch.Tensor, *, kind: str = "recall",
+                    room_target: torch.Tensor | None = None) -> torch.Tensor:
+    """The main loss plus the deep-supervision sum over ``model.aux`` logits (P_f, P_s of TDDS).
+
+    DFPR's auxiliary output is room types: it is scored against ``room_target`` when given.
+    """
+    fn = LOSSES[kind]
+    total = fn(logp, target)
+    for aux in getattr(model, "aux", []):
+        if aux.shape[1] == logp.shape[1]:
+            total = total + fn(F.log_softmax(aux, dim=1), target)
+        elif room_target is not None:
+            total = total + cross_entropy(F.log_softmax(aux, dim=1), room_target)
+    return total

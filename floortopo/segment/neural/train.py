@@ -1,0 +1,240 @@
+"""Training: the paper's recipe as the default, a CPU recipe, checkpoints, resume, CSV log, plot.
+
+Recipes (``RECIPES``):
+- ``paper``: inputs resized to 512x512, batch 1, Adam lr 1e-4 fixed, 40k iterations, recall loss.
+- ``cpu``: random 256-px crops at native scale, batch 4, Adam lr 1e-3 with cosine decay to 1e-5,
+  recall loss — what 2 CPU cores can do in a session.
+Validation uses the last tenth of the **train** split (never the test split).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import time
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from ...classes import to_paper_classes
+from ...errors import ConfigError
+
+
+@dataclass(frozen=True)
+class Recipe:
+    input_mode: str  # "resize512" or "native"
+    crop: int
+    batch: int
+    lr: float
+    final_lr: float
+    steps: int
+    loss: str = "recall"
+
+
+RECIPES = {
+    "paper": Recipe("resize512", 512, 1, 1e-4, 1e-4, 40_000),
+    "cpu": Recipe("native", 256, 4, 1e-3, 1e-5, 3_000),
+}
+
+
+def load_training_data(spec: str, *, seed: int = 0):
+    """``r3d:PATH`` (its train split), ``synth:hospital:N`` / ``synth:residential:N`` (generated,
+    seed ``1000 + seed``), comma-separated. Returns (images, masks in the paper's 3 classes, room types)."""
+    from ...datasets import R3D
+    from ...synth import generate_plan
+
+    images, masks, rooms = [], [], []
+    for part in spec.split(","):
+        kind, _, rest = part.partition(":")
+        if kind == "r3d":
+            for s in R3D(rest, split="train"):
+                images.append(s.image)
+                masks.append(to_paper_classes(s.mask))
+                rooms.append(s.room_types)
+        elif kind == "synth":
+            style, _, n = rest.partition(":")
+            for i in range(int(n or 20)):
+                plan = generate_plan(style, seed=1000 + seed, index=i)
+                images.append(plan.image)
+                masks.append(to_paper_classes(plan.mask))
+                rooms.append(None)
+        else:
+            raise ConfigError(f"training data must be r3d:PATH or synth:STYLE:N, got {part!r}")
+    if not images:
+        raise ConfigError(f"no training data in {spec!r}")
+    return images, masks, rooms
+
+
+def _sample(rng, image, mask, rooms, recipe: Recipe):
+    import cv2
+
+    if recipe.input_mode == "resize512":
+        image = cv2.resize(image, (512, 512), interpolation=cv2.INTER_AREA)
+        mask = cv2.resize(mask, (512, 512), interpolation=cv2.INTER_NEAREST)
+        rooms = None if rooms is None else cv2.resize(rooms, (512, 512), interpolation=cv2.INTER_NEAREST)
+    s = recipe.crop
+    h, w = mask.shape
+    if h < s or w < s:  # pad with paper
+        ph, pw = max(0, s - h), max(0, s - w)
+        image = np.pad(image, ((0, ph), (0, pw), (0, 0)), constant_values=255)
+        mask = np.pad(mask, ((0, ph), (0, pw)))
+        rooms = None if rooms is None else np.pad(rooms, ((0, ph), (0, pw)))
+        h, w = mask.shape
+    y, x = rng.integers(0, h - s + 1), rng.integers(0, w - s + 1)
+    image, mask = image[y:y + s, x:x + s], mask[y:y + s, x:x + s]
+    rooms = None if rooms is None else rooms[y:y + s, x:x + s]
+    k = int(rng.integers(4))
+    flip = rng.random() < 0.5
+    out = []
+    for a in (image, mask, rooms):
+        if a is None:
+            out.append(None)
+            continue
+        a = np.rot90(a, k)
+        out.append(np.ascontiguousarray(a[:, ::-1] if flip else a))
+    return out
+
+
+def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | None = None,
+          val_every: int = 200, seed: int = 0, resume: bool = False, threads: int | None = None,
+          model_args: dict | None = None, progress: bool = True, log=print) -> Path:
+    """Train ``model_name`` and write checkpoints under ``out`` (``model.safetensors`` +
+    ``config.json`` + ``optimizer.pt`` + ``state.json``), a CSV log and a plot. Returns ``out``."""
+    import torch
+
+    from . import create_model
+    from . import weights as wio
+    from .losses import supervised_loss
+
+    if recipe not in RECIPES:
+        raise ConfigError(f"recipe must be one of {sorted(RECIPES)}, got {recipe!r}")
+    rec = RECIPES[recipe] if steps is None else replace(RECIPES[recipe], steps=steps)
+    if threads:
+        torch.set_num_threads(threads)
+    torch.manual_seed(seed)
+    rng = np.random.default_rng(seed)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    images, masks, rooms = load_training_data(data, seed=seed)
+    n_val = max(1, len(images) // 10)
+    train_idx, val_idx = list(range(len(images) - n_val)), list(range(len(images) - n_val, len(images)))
+    model = create_model(model_name, **(model_args or {}))
+    opt = torch.optim.Adam(model.parameters(), lr=rec.lr)
+    start = 0
+    if resume and (out / "state.json").is_file():
+        model, _ = wio.load(out)
+        opt = torch.optim.Adam(model.parameters(), lr=rec.lr)
+        opt.load_state_dict(torch.load(out / "optimizer.pt", weights_only=True))
+        start = json.loads((out / "state.json").read_text())["step"]
+        rng = np.random.default_rng(seed + start)
+        log(f"resumed at step {start}")
+    sched = lambda step: rec.final_lr + 0.5 * (rec.lr - rec.final_lr) * (1 + np.cos(np.pi * min(1.0, step / rec.steps)))
+    log_path = out / "log.csv"
+    new_log = not (resume and log_path.is_file())
+    with open(log_path, "w" if new_log else "a", newline="") as fh:
+        writer = csv.writer(fh)
+        if new_log:
+            writer.writerow(["step", "loss", "lr", "val_wall_iou", "val_door_iou", "seconds"])
+        t0 = time.perf_counter()
+        bar = _progress(range(start, rec.steps), progress)
+        for step in bar:
+            model.train()
+            for g in opt.param_groups:
+                g["lr"] = sched(step)
+            batch = [_sample(rng, images[i], masks[i], rooms[i], rec)
+                     for i in rng.choice(train_idx, size=rec.batch)]
+            x = torch.from_numpy(np.stack([b[0] for b in batch]).astype(np.float32) / 255).permute(0, 3, 1, 2)
+            y = torch.from_numpy(np.stack([b[1] for b in batch]).astype(np.int64))
+            room_y = None
+            if all(b[2] is not None for b in batch):
+                room_y = torch.from_numpy(np.stack([b[2] for b in batch]).astype(np.int64))
+            loss = supervised_loss(model, model(x), y, kind=rec.loss, room_target=room_y)
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            val = ("", "")
+            last = step + 1 == rec.steps
+            if (step + 1) % val_every == 0 or last:
+                val = _validate(model, [images[i] for i in val_idx], [masks[i] for i in val_idx], rec)
+                wio.save(model, out, name=model_name, input_mode=rec.input_mode,
+                         extra={"recipe": recipe, "data": data, "step": step + 1})
+                torch.save(opt.state_dict(), out / "optimizer.pt")
+                (out / "state.json").write_text(json.dumps({"step": step + 1}))
+                log(f"step {step + 1}: loss {loss.item():.4f}, val wall IoU {val[0]:.3f}, door IoU {val[1]:.3f}")
+            writer.writerow([step + 1, f"{loss.item():.5f}", f"{sched(step):.2e}", *[f"{v:.4f}" if v != "" else ""
+                                                                                  for v in val],
+                             f"{time.perf_counter() - t0:.1f}"])
+            fh.flush()
+    plot_log(log_path, out / "log.png")
+    return out
+
+
+def _progress(it, enabled: bool):
+    if not enabled:
+        return it
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return it
+    return tqdm(it, desc="train", unit="step")
+
+
+def _validate(model, images, masks, rec: Recipe):
+    """Wall and door IoU on held-out train plans, predicted whole (native) or at 512 (paper)."""
+    import cv2
+    import torch
+
+    from ...metrics import confusion, scores
+
+    model.eval()
+    cm = np.zeros((3, 3), np.int64)
+    with torch.inference_mode():
+        for image, mask in zip(images, masks):
+            if rec.input_mode == "resize512":
+                image = cv2.resize(image, (512, 512), interpolation=cv2.INTER_AREA)
+                mask = cv2.resize(mask, (512, 512), interpolation=cv2.INTER_NEAREST)
+            h, w = mask.shape
+            H, W = -(-h // 16) * 16, -(-w // 16) * 16
+            x = np.full((H, W, 3), 255, np.uint8)
+            x[:h, :w] = image
+            logp = model(torch.from_numpy(x.astype(np.float32) / 255).permute(2, 0, 1)[None])
+            cm += confusion(logp[0].argmax(0).numpy()[:h, :w], mask)
+    s = scores(cm)
+    return float(s["iou"][1]), float(s["iou"][2])
+
+
+def plot_log(csv_path, png_path) -> None:
+    """Loss (grey) and validation wall / door IoU (blue / red) against step, drawn with OpenCV."""
+    import cv2
+
+    from ...imageio import save_png
+
+    rows = list(csv.DictReader(open(csv_path)))
+    if not rows:
+        return
+    steps = np.array([int(r["step"]) for r in rows], float)
+    loss = np.array([float(r["loss"]) for r in rows])
+    val = [(int(r["step"]), float(r["val_wall_iou"]), float(r["val_door_iou"])) for r in rows if r["val_wall_iou"]]
+    W, H, m = 800, 400, 40
+    img = np.full((H, W, 3), 255, np.uint8)
+    sx = lambda s: int(m + (s - steps.min()) / max(1.0, np.ptp(steps)) * (W - 2 * m))
+    sy = lambda v, top: int(H - m - v / max(top, 1e-9) * (H - 2 * m))
+    cv2.rectangle(img, (m, m), (W - m, H - m), (0, 0, 0), 1)
+    smooth = np.convolve(loss, np.ones(min(25, len(loss))) / min(25, len(loss)), mode="same")
+    top = float(np.percentile(smooth, 99)) or 1.0
+    pts = np.array([(sx(s), sy(min(v, top), top)) for s, v in zip(steps, smooth)], np.int32)
+    cv2.polylines(img, [pts], False, (150, 150, 150), 1, cv2.LINE_AA)
+    for k, colour in ((1, (40, 120, 230)), (2, (220, 40, 40))):
+        if len(val) > 1:
+            pts = np.array([(sx(v[0]), sy(v[k], 1.0)) for v in val], np.int32)
+            cv2.polylines(img, [pts], False, colour, 2, cv2.LINE_AA)
+    cv2.putText(img, "loss (grey, scaled)  val wall IoU (blue)  val door IoU (red), IoU axis 0..1", (m, 25),
+                cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.putText(img, f"step {int(steps.min())}..{int(steps.max())}", (m, H - 12), cv2.FONT_HERSHEY_SIMPLEX, 0.45,
+                (0, 0, 0), 1, cv2.LINE_AA)
+    save_png(png_path, img)
+
+
+def recipe_dict(name: str) -> dict:
+    return asdict(RECIPES[name])

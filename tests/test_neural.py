@@ -1,0 +1,123 @@
+"""Networks, losses, weights and ONNX: small inputs and tiny configs keep these fast."""
+
+import numpy as np
+import pytest
+
+torch = pytest.importorskip("torch")
+
+from floortopo.errors import UnknownComponentError, WeightsError  # noqa: E402
+from floortopo.segment import create_segmenter  # noqa: E402
+from floortopo.segment.neural import MODELS, count_parameters, create_model  # noqa: E402
+from floortopo.segment.neural import weights as wio  # noqa: E402
+from floortopo.segment.neural.losses import recall_loss, recall_weights, supervised_loss  # noqa: E402
+
+TINY = {"cefrn": dict(base=4, depth=3), "unetpp": dict(base=4, depth=3), "unet3p": dict(base=4, cat=4),
+        "dfpr": {}, "deeplabv3p": dict(layers=(1, 1, 1, 1))}
+
+
+@pytest.mark.parametrize("name", sorted(MODELS))
+def test_forward_shapes(name):
+    model = create_model(name, **TINY[name]).eval()
+    for h, w in ((32, 48), (64, 64)):
+        with torch.inference_mode():
+            out = model(torch.rand(2, 3, h, w))
+        assert out.shape == (2, 3, h, w)
+        assert torch.allclose(out.exp().sum(1), torch.ones(2, h, w), atol=1e-4)  # log-probabilities
+
+
+def test_parameter_counts_at_paper_configuration():
+    from floortopo.segment.neural.cefrn import CEFRN
+
+    assert count_parameters(CEFRN()) / 1e6 == pytest.approx(4.40, rel=0.03)
+    # Table II rows with MRB land within 3 %; see benchmarks/results/parameters.md for all rows
+    assert count_parameters(CEFRN(tdds=False, mrb=True, pam=False)) / 1e6 == pytest.approx(4.00, rel=0.03)
+    assert count_parameters(CEFRN(tdds=True, mrb=True, pam=False)) / 1e6 == pytest.approx(4.25, rel=0.03)
+
+
+@pytest.mark.parametrize("name, paper", [("unet3p", 26.99), ("deeplabv3p", 45.83), ("dfpr", 28.91)])
+def test_baseline_counts_near_the_paper(name, paper):
+    assert count_parameters(create_model(name)) / 1e6 == pytest.approx(paper, rel=0.03)
+
+
+def test_unknown_model():
+    with pytest.raises(UnknownComponentError, match="cefrn"):
+        create_model("cefrm")
+
+
+def test_pam_starts_as_identity_and_bounds_tokens():
+    from floortopo.segment.neural.blocks import PAM
+
+    pam = PAM(16, max_tokens=64)
+    x = torch.rand(1, 16, 40, 40)  # 1600 positions > 64: attended on a pooled 8x8 map
+    assert torch.equal(pam(x), x)  # gamma = 0
+    pam.gamma.data.fill_(1.0)
+    assert pam(x).shape == x.shape and not torch.equal(pam(x), x)
+
+
+def test_recall_weights_hand_worked():
+    target = torch.tensor([[[0, 0, 0, 0], [1, 1, 2, 2]]])
+    pred = torch.tensor([[[0, 0, 0, 1], [1, 0, 0, 0]]])
+    # class 0: 1 of 4 missed; class 1: 1 of 2 missed; class 2: 2 of 2 missed
+    assert recall_weights(pred, target, 3).tolist() == pytest.approx([0.25, 0.5, 1.0])
+    logp = torch.log(torch.full((1, 3, 2, 4), 1 / 3))
+    # uniform predictions: argmax is class 0, so only classes 1 and 2 are weighted (fully)
+    expected = (2 * 1.0 + 2 * 1.0) * np.log(3) / 8
+    assert recall_loss(logp, target).item() == pytest.approx(expected, rel=1e-5)
+
+
+def test_few_steps_overfit_a_tiny_set():
+    torch.manual_seed(0)
+    model = create_model("cefrn", base=4, depth=3, dropout=0.0)
+    x = torch.rand(2, 3, 32, 32)
+    y = torch.zeros(2, 32, 32, dtype=torch.long)
+    y[:, 8:12, :] = 1
+    y[:, 20:24, 10:20] = 2
+    x[:, :, 8:12, :] = 0.0
+    opt = torch.optim.Adam(model.parameters(), lr=1e-2)
+    losses = []
+    for _ in range(40):
+        loss = supervised_loss(model, model(x), y, kind="ce")
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        losses.append(loss.item())
+    assert losses[-1] < 0.5 * losses[0]
+
+
+def test_safetensors_round_trip_and_segmenter(tmp_path):
+    model = create_model("cefrn", base=4, depth=3).eval()
+    wio.save(model, tmp_path, name="cefrn")
+    back, config = wio.load(tmp_path)
+    x = torch.rand(1, 3, 32, 32)
+    with torch.inference_mode():
+        assert torch.allclose(model(x), back(x))
+    assert config["args"]["base"] == 4
+    seg = create_segmenter("cefrn", weights=str(tmp_path), runtime="torch", tile=48, overlap=16)
+    out = seg.segment(np.full((70, 90, 3), 255, np.uint8))
+    assert out.shape == (70, 90) and out.dtype == np.uint8
+
+
+def test_onnx_matches_torch(tmp_path):
+    pytest.importorskip("onnxruntime")
+    model = create_model("cefrn", base=4, depth=3).eval()
+    wio.save(model, tmp_path, name="cefrn")
+    rgb = np.random.default_rng(0).integers(0, 255, (64, 80, 3), dtype=np.uint8)
+    a = create_segmenter("cefrn", weights=str(tmp_path), runtime="torch").predict_probs(rgb)
+    b = create_segmenter("cefrn", weights=str(tmp_path), runtime="onnx").predict_probs(rgb)
+    np.testing.assert_allclose(a, b, atol=1e-4)
+
+
+def test_missing_and_corrupt_weights(tmp_path):
+    with pytest.raises(WeightsError, match="lacks config.json"):
+        wio.load(tmp_path)
+    model = create_model("cefrn", base=4, depth=3)
+    wio.save(model, tmp_path, name="cefrn")
+    (tmp_path / "model.safetensors").write_bytes(b"garbage")
+    with pytest.raises(WeightsError, match="cannot read weights"):
+        wio.load(tmp_path)
+    wio.save(create_model("unetpp", base=4, depth=3), tmp_path / "other", name="unetpp")
+    (tmp_path / "other" / "config.json").write_text('{"model": "cefrn", "args": {"base": 4, "depth": 3}}')
+    with pytest.raises(WeightsError, match="does not fit"):
+        wio.load(tmp_path / "other")
+    with pytest.raises(WeightsError, match="no trained weights"):
+        create_segmenter("unet3p").segment(np.zeros((20, 20, 3), np.uint8))
