@@ -121,3 +121,18 @@ def test_missing_and_corrupt_weights(tmp_path):
         wio.load(tmp_path / "other")
     with pytest.raises(WeightsError, match="no trained weights"):
         create_segmenter("unet3p").segment(np.zeros((20, 20, 3), np.uint8))
+
+
+def test_train_checkpoints_and_resumes(tmp_path):
+    from floortopo.segment.neural.train import train
+
+    args = dict(model_name="cefrn", data="synth:hospital:2", out=tmp_path, recipe="cpu", val_every=2,
+                model_args=dict(base=4, depth=2, pam=False), progress=False, log=lambda *_: None)
+    train(steps=2, **args)
+    assert {"model.safetensors", "config.json", "optimizer.pt", "state.json", "log.csv", "log.png"} <= \
+        {p.name for p in tmp_path.iterdir()}
+    train(steps=4, resume=True, **args)
+    rows = (tmp_path / "log.csv").read_text().strip().splitlines()
+    assert [r.split(",")[0] for r in rows[1:]] == ["1", "2", "3", "4"]
+    model, config = wio.load(tmp_path)
+    assert config["step"] == 4 and config["input_mode"] == "native"

@@ -98,9 +98,12 @@ def _sample(rng, image, mask, rooms, recipe: Recipe):
 
 def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | None = None,
           val_every: int = 200, seed: int = 0, resume: bool = False, threads: int | None = None,
-          model_args: dict | None = None, progress: bool = True, log=print) -> Path:
+          model_args: dict | None = None, progress: bool = True, device: str = "cpu",
+          max_minutes: float | None = None, log=print) -> Path:
     """Train ``model_name`` and write checkpoints under ``out`` (``model.safetensors`` +
-    ``config.json`` + ``optimizer.pt`` + ``state.json``), a CSV log and a plot. Returns ``out``."""
+    ``config.json`` + ``optimizer.pt`` + ``state.json``), a CSV log and a plot. Returns ``out``.
+
+    ``max_minutes`` stops early (after a checkpoint) so a run fits a lease; ``--resume`` goes on."""
     import torch
 
     from . import create_model
@@ -119,17 +122,20 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
     images, masks, rooms = load_training_data(data, seed=seed)
     n_val = max(1, len(images) // 10)
     train_idx, val_idx = list(range(len(images) - n_val)), list(range(len(images) - n_val, len(images)))
-    model = create_model(model_name, **(model_args or {}))
+    model = create_model(model_name, **(model_args or {})).to(device)
     opt = torch.optim.Adam(model.parameters(), lr=rec.lr)
     start = 0
     if resume and (out / "state.json").is_file():
         model, _ = wio.load(out)
+        model = model.to(device)
         opt = torch.optim.Adam(model.parameters(), lr=rec.lr)
-        opt.load_state_dict(torch.load(out / "optimizer.pt", weights_only=True))
+        if (out / "optimizer.pt").is_file():  # absent after a GPU run returned its weights only
+            opt.load_state_dict(torch.load(out / "optimizer.pt", weights_only=True))
         start = json.loads((out / "state.json").read_text())["step"]
         rng = np.random.default_rng(seed + start)
         log(f"resumed at step {start}")
-    sched = lambda step: rec.final_lr + 0.5 * (rec.lr - rec.final_lr) * (1 + np.cos(np.pi * min(1.0, step / rec.steps)))
+    def sched(step: int) -> float:  # cosine from lr to final_lr (constant when they are equal)
+        return float(rec.final_lr + 0.5 * (rec.lr - rec.final_lr) * (1 + np.cos(np.pi * min(1.0, step / rec.steps))))
     log_path = out / "log.csv"
     new_log = not (resume and log_path.is_file())
     with open(log_path, "w" if new_log else "a", newline="") as fh:
@@ -146,17 +152,19 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
                      for i in rng.choice(train_idx, size=rec.batch)]
             x = torch.from_numpy(np.stack([b[0] for b in batch]).astype(np.float32) / 255).permute(0, 3, 1, 2)
             y = torch.from_numpy(np.stack([b[1] for b in batch]).astype(np.int64))
+            x, y = x.to(device), y.to(device)
             room_y = None
             if all(b[2] is not None for b in batch):
-                room_y = torch.from_numpy(np.stack([b[2] for b in batch]).astype(np.int64))
+                room_y = torch.from_numpy(np.stack([b[2] for b in batch]).astype(np.int64)).to(device)
             loss = supervised_loss(model, model(x), y, kind=rec.loss, room_target=room_y)
             opt.zero_grad()
             loss.backward()
             opt.step()
             val = ("", "")
-            last = step + 1 == rec.steps
+            out_of_time = max_minutes is not None and time.perf_counter() - t0 > 60 * max_minutes
+            last = step + 1 == rec.steps or out_of_time
             if (step + 1) % val_every == 0 or last:
-                val = _validate(model, [images[i] for i in val_idx], [masks[i] for i in val_idx], rec)
+                val = _validate(model, [images[i] for i in val_idx], [masks[i] for i in val_idx], rec, device)
                 wio.save(model, out, name=model_name, input_mode=rec.input_mode,
                          extra={"recipe": recipe, "data": data, "step": step + 1})
                 torch.save(opt.state_dict(), out / "optimizer.pt")
@@ -166,6 +174,9 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
                                                                                   for v in val],
                              f"{time.perf_counter() - t0:.1f}"])
             fh.flush()
+            if out_of_time:
+                log(f"stopped after {max_minutes} minutes at step {step + 1}; --resume goes on")
+                break
     plot_log(log_path, out / "log.png")
     return out
 
@@ -180,7 +191,7 @@ def _progress(it, enabled: bool):
     return tqdm(it, desc="train", unit="step")
 
 
-def _validate(model, images, masks, rec: Recipe):
+def _validate(model, images, masks, rec: Recipe, device: str = "cpu"):
     """Wall and door IoU on held-out train plans, predicted whole (native) or at 512 (paper)."""
     import cv2
     import torch
@@ -198,8 +209,8 @@ def _validate(model, images, masks, rec: Recipe):
             H, W = -(-h // 16) * 16, -(-w // 16) * 16
             x = np.full((H, W, 3), 255, np.uint8)
             x[:h, :w] = image
-            logp = model(torch.from_numpy(x.astype(np.float32) / 255).permute(2, 0, 1)[None])
-            cm += confusion(logp[0].argmax(0).numpy()[:h, :w], mask)
+            logp = model(torch.from_numpy(x.astype(np.float32) / 255).permute(2, 0, 1)[None].to(device))
+            cm += confusion(logp[0].argmax(0).cpu().numpy()[:h, :w], mask)
     s = scores(cm)
     return float(s["iou"][1]), float(s["iou"][2])
 

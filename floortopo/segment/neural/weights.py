@@ -10,13 +10,19 @@ from ...errors import WeightsError
 SHIPPED = Path(__file__).resolve().parents[2] / "weights"
 
 
-def save(model, folder, *, name: str, input_mode: str = "native", extra: dict | None = None) -> None:
-    """Write the weights and the constructor arguments (``model.config``) into ``folder``."""
+def save(model, folder, *, name: str, input_mode: str = "native", extra: dict | None = None,
+         half: bool = False) -> None:
+    """Write the weights and the constructor arguments (``model.config``) into ``folder``.
+
+    ``half`` stores floating tensors as float16 (half the size; loading casts them back)."""
+    import torch
     from safetensors.torch import save_file
 
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     state = {k: v.detach().cpu().contiguous() for k, v in model.state_dict().items()}
+    if half:
+        state = {k: v.half() if v.is_floating_point() else v for k, v in state.items()}
     tmp = folder / "model.safetensors.tmp"
     save_file(state, str(tmp))
     tmp.replace(folder / "model.safetensors")
@@ -26,6 +32,7 @@ def save(model, folder, *, name: str, input_mode: str = "native", extra: dict | 
 
 def load(folder):
     """(model in eval mode, config dict) from a weights folder; clear errors for missing or bad files."""
+    import torch
     from safetensors import SafetensorError
     from safetensors.torch import load_file
 
@@ -45,6 +52,7 @@ def load(folder):
         state = load_file(str(weights_path))
     except (SafetensorError, OSError, ValueError) as exc:
         raise WeightsError(f"{weights_path}: cannot read weights ({exc})") from None
+    state = {k: v.float() if v.dtype == torch.float16 else v for k, v in state.items()}
     missing, unexpected = model.load_state_dict(state, strict=False)
     if missing or unexpected:
         raise WeightsError(f"{weights_path} does not fit {config['model']}: "
