@@ -25,7 +25,7 @@ ABLATIONS = [("Model-0", 0, 0, 0, 14.88), ("Model-T", 1, 0, 0, 15.14), ("Model-C
              ("Model-TM", 1, 0, 1, 15.28), ("CEFRN", 1, 1, 1, 4.40)]
 
 
-def step_seconds(model, batch: int, size: int, repeats: int = 2) -> float:
+def step_seconds(model, batch: int, size: int, repeats: int = 1) -> float:
     opt = torch.optim.Adam(model.parameters(), lr=1e-4)
     x = torch.rand(batch, 3, size, size)
     y = torch.randint(0, 3, (batch, size, size))
@@ -60,11 +60,12 @@ def infer_seconds(model) -> tuple[float, float]:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--skip-timing", action="store_true")
+    ap.add_argument("--time", default="cefrn,unetpp,deeplabv3p", help="networks to time (others: counts only)")
     args = ap.parse_args()
     torch.set_num_threads(args.threads)
     lines = ["# Networks: parameters and CPU speed", "",
-             f"`python benchmarks/networks.py --threads {args.threads}` on the 2-core CPU machine.", "",
+             f"`python benchmarks/networks.py --threads {args.threads} --time {args.time}` on the 2-core CPU "
+             "machine (one timed step after a warm-up step; '-': not timed).", "",
              "## CEFRN ablations (Table II)", "", "| model | TDDS | MRB | PAM | params (M) | paper (M) | gap |",
              "|---|---|---|---|---|---|---|"]
     from floortopo.segment.neural.cefrn import CEFRN
@@ -80,7 +81,7 @@ def main() -> None:
     for name, (_, paper) in MODELS.items():
         model = create_model(name)
         n = count_parameters(model) / 1e6
-        if args.skip_timing:
+        if name not in args.time.split(","):
             cells = ["-"] * 4
         else:
             cells = [f"{step_seconds(model, 4, 256):.1f}", f"{step_seconds(model, 1, 512):.1f}",

@@ -12,6 +12,7 @@ import numpy as np
 from .config import PipelineConfig, load_config
 from .errors import ConfigError, InvalidImageError
 from .mapschema import FloorMap
+from .ocr.base import merge_texts
 
 MIN_SIDE = 16  # px; smaller images cannot hold a plan
 
@@ -97,4 +98,20 @@ class Pipeline:
         timings["ocr"] = time.perf_counter() - t0
         topo = build_map(classes, texts, self.config.graph)
         timings.update(topo.timings)
+        t0 = time.perf_counter()
+        more = self._reread_unnamed(rgb, topo.map)
+        if more:  # small names the whole-plan pass missed, read again enlarged
+            texts = merge_texts(texts, more)
+            topo = build_map(classes, texts, self.config.graph)
+        timings["ocr_reread"] = time.perf_counter() - t0
         return MapResult(topo.map, classes, texts, rgb, topo.rooms, timings)
+
+    def _reread_unnamed(self, rgb, fmap, *, limit: int = 12) -> list:
+        from .graph.semantic import text_role
+
+        more = []
+        unnamed = [n for n in fmap.nodes_of("room") if not n["name"] or text_role(n["name"]) == "number"]
+        for node in unnamed[:limit]:
+            poly = np.asarray(node["polygon"], float)
+            more += self.ocr.read_region(rgb, (*poly.min(0), *poly.max(0)))
+        return more

@@ -168,3 +168,26 @@ def test_build_map_rejects_bad_class_maps():
 def test_build_map_without_rooms_is_empty():
     topo = build_map(np.zeros((50, 50), np.uint8))
     assert topo.map.nodes == [] and topo.map.edges == []
+
+
+@pytest.mark.parametrize("raw, clean", [("Sta Room [O", "Sta Room"), ("Treatment 26...8.", "Treatment"),
+                                        ("0ffice 1", "Office 1"), ("Bay m2", "Bay"), ("Ward 3", "Ward 3"),
+                                        ("X-Ray", "X-Ray"), ("Bay 12A", "Bay 12A")])
+def test_ocr_debris_is_cleaned_from_names(raw, clean):
+    from floortopo.graph.semantic import clean_words
+
+    assert clean_words(raw) == clean
+
+
+def test_reread_enlarges_regions_and_maps_boxes_back():
+    from floortopo.ocr.base import OcrBackend, merge_texts
+
+    class Fixed(OcrBackend):
+        def _read(self, rgb):
+            h, w = rgb.shape[:2]
+            return [TextBox("Lift", ((w / 4, h / 4), (w / 2, h / 4), (w / 2, h / 2), (w / 4, h / 2)), 0.9)]
+
+    (b,) = Fixed().read_region(np.zeros((400, 400, 3), np.uint8), (100, 200, 180, 260), scale=2.0)
+    assert b.bounds == pytest.approx((120, 215, 140, 230))
+    kept = merge_texts([b], [box("Lift", 121, 215, 140, 230), box("WC", 300, 300, 320, 310)])
+    assert [k.text for k in kept] == ["Lift", "WC"]

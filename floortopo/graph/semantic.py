@@ -32,6 +32,8 @@ def text_role(text: str) -> str:
         return "number"
     if MEASURE.match(text):
         return "measure"
+    if sum(c.isalpha() for c in text) < 2:
+        return "junk"  # a stray mark, arrow or furniture read as text
     return "name"
 
 
@@ -68,10 +70,33 @@ def name_of(boxes) -> tuple[str | None, str | None, tuple | None]:
         return None, None, None
     names.sort(key=lambda b: b.bounds[1])
     block = _main_block(names)
-    text = " ".join(" ".join(b.text.split()) for b in block)
+    text = " ".join(w for w in (clean_words(b.text) for b in block) if w)
+    if not text:
+        return (number, number, numbers[0].centre) if number else (None, None, None)
     xs = [v for b in block for v in (b.bounds[0], b.bounds[2])]
     ys = [v for b in block for v in (b.bounds[1], b.bounds[3])]
     return text, number, ((min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2)
+
+
+_JUNK = re.compile(r"^[^A-Za-z]*$")
+_UNITS = {"m2", "m²", "sqft", "sq", "ft", "ft2", "m"}
+
+
+def clean_words(text: str) -> str:
+    """A name line without OCR debris: tokens with no letters go unless short numbers ("Ward 3");
+    a leading zero before letters is an O ("0ffice")."""
+    words = []
+    for w in text.split():
+        if re.fullmatch(r"0[a-z]{2,}", w):
+            w = "O" + w[1:]
+        if _JUNK.match(w) and not re.fullmatch(r"\d{1,2}[A-Za-z]?", w):
+            continue
+        if sum(c.isalpha() for c in w) < 0.5 * len(w) and not re.fullmatch(r"[A-Za-z]?\d{1,3}[A-Za-z]?", w):
+            continue  # "26...8."
+        if (len(w) <= 2 and not w.isalnum()) or w.lower() in _UNITS:
+            continue  # "[O", a lone "m2"
+        words.append(w)
+    return " ".join(words)
 
 
 def _main_block(names: list) -> list:

@@ -70,6 +70,30 @@ class OcrBackend:
     def _read(self, rgb: np.ndarray) -> list[TextBox]:
         raise NotImplementedError
 
+    def read_region(self, rgb: np.ndarray, box, *, scale: float = 2.0) -> list[TextBox]:
+        """Read one region again, enlarged ``scale`` times (small labels the whole-plan pass missed);
+        boxes come back in plan coordinates."""
+        import cv2
+
+        x0, y0, x1, y1 = (int(round(v)) for v in box)
+        h, w = rgb.shape[:2]
+        x0, y0, x1, y1 = max(0, x0), max(0, y0), min(w, x1), min(h, y1)
+        if x1 - x0 < 8 or y1 - y0 < 8:
+            return []
+        crop = cv2.resize(np.ascontiguousarray(rgb[y0:y1, x0:x1]), None, fx=scale, fy=scale,
+                          interpolation=cv2.INTER_CUBIC)
+        out = []
+        for b in self._read(crop):
+            if b.score >= self.min_score and b.text.strip():
+                quad = tuple((x / scale + x0, y / scale + y0) for x, y in b.quad)
+                out.append(TextBox(b.text.strip(), quad, b.score))
+        return out
+
+
+def merge_texts(first: list, more: list) -> list:
+    """``first`` plus the boxes of ``more`` that do not overlap one already there."""
+    return first + [b for b in more if not any(_overlap(b.bounds, k.bounds) > 0.3 for k in first)]
+
 
 def _tile_origins(w: int, h: int, tile: int, overlap: int):
     step = max(1, tile - overlap)
@@ -100,4 +124,7 @@ class NoOcr(OcrBackend):
     name = "none"
 
     def read(self, image) -> list[TextBox]:
+        return []
+
+    def read_region(self, rgb, box, *, scale: float = 2.0) -> list[TextBox]:
         return []
