@@ -12,7 +12,7 @@ from ..classes import DOOR, WALL, WINDOW
 from ..errors import DatasetError
 from ..imageio import load_image
 from ..mapschema import FloorMap
-from .sample import Sample
+from .sample import PlanDataset, Sample
 
 TYPE_NAMES = ("background", "outdoor", "kitchen", "livingroom", "bedroom", "bath", "entry", "storage",
               "garage", "closet", "dining", "utility", "room", "undefined")
@@ -20,7 +20,7 @@ _ELEMENTS = ("Wall", "Door", "Window", "Space")
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 
 
-class CubiCasa5K:
+class CubiCasa5K(PlanDataset):
     """Plans in CubiCasa5K's layout: every folder under ``root`` holding a ``model.svg``."""
 
     name = "cubicasa5k"
@@ -29,18 +29,12 @@ class CubiCasa5K:
         self.root = Path(root)
         if not self.root.is_dir():
             raise DatasetError(f"CubiCasa5K folder not found: {self.root}")
-        self.folders = sorted(p.parent for p in self.root.rglob("model.svg"))
-        if not self.folders:
+        self.ids = sorted(p.parent for p in self.root.rglob("model.svg"))
+        if not self.ids:
             raise DatasetError(f"no model.svg under {self.root}")
 
-    def __len__(self) -> int:
-        return len(self.folders)
-
-    def __iter__(self):
-        return (self[i] for i in range(len(self)))
-
     def __getitem__(self, index: int) -> Sample:
-        folder = self.folders[index]
+        folder = self.ids[index]
         png = folder / "F1_scaled.png"
         if not png.is_file():
             raise DatasetError(f"CubiCasa5K plan image missing: {png}")

@@ -9,7 +9,7 @@ import numpy as np
 from ..classes import DOOR, WALL
 from ..errors import DatasetError, check_choice
 from ..imageio import load_image
-from .sample import Sample, room_instances
+from .sample import PlanDataset, Sample, room_instances
 
 #: R3D room-type colours, in type-index order (index 0 is background / outside)
 ROOM_COLOURS = {
@@ -25,7 +25,7 @@ ROOM_COLOURS = {
 TYPE_NAMES = tuple(ROOM_COLOURS)
 
 
-class R3D:
+class R3D(PlanDataset):
     """The R3D benchmark under ``root`` (``train.txt``/``test.txt`` and ``train/``, ``test/``).
 
     Examples
@@ -52,12 +52,6 @@ class R3D:
             raise DatasetError(
                 f"{split_file} names {len(missing)} plans absent from {self.root / split}, e.g. {missing[0]}.jpg"
             )
-
-    def __len__(self) -> int:
-        return len(self.ids)
-
-    def __iter__(self):
-        return (self[i] for i in range(len(self)))
 
     def __getitem__(self, index: int) -> Sample:
         sid = self.ids[index]

@@ -42,6 +42,21 @@ class Sample:
         return to_paper_classes(self.mask)
 
 
+class PlanDataset:
+    """Base of the loaders: a sequence of plans, one :class:`Sample` per index, over ``self.ids``."""
+
+    ids: list
+
+    def __len__(self) -> int:
+        return len(self.ids)
+
+    def __iter__(self):
+        return (self[i] for i in range(len(self)))
+
+    def __getitem__(self, index: int) -> Sample:
+        raise NotImplementedError
+
+
 def room_instances(room_types: np.ndarray, mask: np.ndarray) -> np.ndarray:
     """4-connected regions of room pixels (type > 0) that are neither wall nor opening."""
     import cv2

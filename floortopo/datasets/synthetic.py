@@ -9,12 +9,12 @@ import numpy as np
 from ..errors import DatasetError
 from ..imageio import load_image, load_mask
 from ..mapschema import read_map
-from .sample import Sample
+from .sample import PlanDataset, Sample
 
 TYPE_NAMES = ("background", "room", "corridor")
 
 
-class SyntheticPlans:
+class SyntheticPlans(PlanDataset):
     """A folder of synthetic plans; room instances come from rasterising the truth polygons."""
 
     name = "synthetic"
@@ -26,12 +26,6 @@ class SyntheticPlans:
         self.ids = sorted(p.stem for p in self.root.glob("*.json"))
         if not self.ids:
             raise DatasetError(f"no plan JSON files in {self.root}")
-
-    def __len__(self) -> int:
-        return len(self.ids)
-
-    def __iter__(self):
-        return (self[i] for i in range(len(self)))
 
     def __getitem__(self, index: int) -> Sample:
         import cv2
