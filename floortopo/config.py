@@ -34,6 +34,7 @@ class PipelineConfig:
     segmenter_params: dict = field(default_factory=dict)
     ocr: str = "rapidocr"
     ocr_params: dict = field(default_factory=dict)
+    ocr_reread: bool = True  # read rooms left without a name once more, enlarged 2x (small labels)
     graph: GraphOptions = field(default_factory=GraphOptions)
 
     def with_overrides(self, **changes) -> "PipelineConfig":
@@ -81,6 +82,8 @@ def _from_dict(doc: dict, where: str) -> PipelineConfig:
     for key in ("segmenter", "ocr"):
         if key in kwargs and not isinstance(kwargs[key], str):
             raise ConfigError(f"{where}: {key!r} must be a name (string), got {kwargs[key]!r}")
+    if "ocr_reread" in kwargs and not isinstance(kwargs["ocr_reread"], bool):
+        raise ConfigError(f"{where}: 'ocr_reread' must be true or false, got {kwargs['ocr_reread']!r}")
     for key in ("segmenter_params", "ocr_params"):
         if key in kwargs and not isinstance(kwargs[key], dict):
             raise ConfigError(f"{where}: {key!r} must be a table, got {kwargs[key]!r}")

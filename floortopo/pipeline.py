@@ -99,7 +99,7 @@ class Pipeline:
         topo = build_map(classes, texts, self.config.graph)
         timings.update(topo.timings)
         t0 = time.perf_counter()
-        more = self._reread_unnamed(rgb, topo.map)
+        more = self._reread_unnamed(rgb, topo.map) if self.config.ocr_reread else []
         if more:  # small names the whole-plan pass missed, read again enlarged
             texts = merge_texts(texts, more)
             topo = build_map(classes, texts, self.config.graph)

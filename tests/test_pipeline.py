@@ -34,10 +34,11 @@ def test_config_sources(tmp_path):
 
 
 @pytest.mark.parametrize("cfg, message", [
-    ({"ocrr": "none"}, "unknown key 'ocrr'; valid keys: graph, ocr, ocr_params"),
+    ({"ocrr": "none"}, "unknown key 'ocrr'; valid keys: graph, ocr, ocr_params, ocr_reread"),
     ({"graph": {"min_door": 3}}, "unknown key 'min_door'; valid keys: close_fraction"),
     ({"graph": {"min_doors": "three"}}, "'min_doors' must be int"),
     ({"segmenter": 3}, "must be a name"),
+    ({"ocr_reread": "yes"}, "true or false"),
 ])
 def test_config_errors_list_valid_keys(cfg, message):
     with pytest.raises(ConfigError, match=message):

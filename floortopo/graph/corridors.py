@@ -29,13 +29,16 @@ def region_shape(region_mask: np.ndarray) -> Shape:
 
 
 def is_corridor(name: str | None, shape: Shape, doors: int, *, min_elongation: float = 4.0,
-                min_doors: int = 3) -> bool:
+                min_doors: int = 3, min_width: float = 0.0) -> bool:
     """A named corridor ("Corridor 2600", "Hall") is one, and so is a very long, thin space serving
     several doors whatever its text; otherwise a name (not just a room number) makes a room, and an
-    unnamed space is a corridor when it is long and thin and serves several doors.
+    unnamed space is a corridor when it is long and thin and serves several doors. Spaces
+    narrower than ``min_width`` never are.
     """
     if is_corridor_name(name):
         return True
+    if shape.width < min_width:
+        return False  # a sliver between two walls, narrower than people walk
     if shape.elongation >= 3 * min_elongation and doors >= min_doors:
         return True  # no room is that long and thin: a name in it came with a room merged into it
     if name and text_role(name) == "name":
@@ -47,9 +50,10 @@ def is_corridor(name: str | None, shape: Shape, doors: int, *, min_elongation: f
 
 def merge_corridor_pieces(labels: np.ndarray, regions: list, doors: list, names: dict, corridors: set, *,
                           ratio: float = 0.75) -> None:
-    """Undo false doors across a corridor: join a corridor and an unnamed neighbour no wider than
-    it when the "door" between them is nearly as wide as that neighbour (a junction or a corridor's
-    end cut off by a gap the segmenter bridged). Updates all arguments in place.
+    """Undo false doors across a corridor: join two corridors, or a corridor and an unnamed
+    neighbour at most 1.6 times as wide, when the "door" between them is nearly as wide as the
+    narrower (a junction or a corridor's end cut off by a gap the segmenter bridged). Updates all
+    arguments in place.
     """
     from .rooms import describe_region
 
@@ -73,8 +77,11 @@ def merge_corridor_pieces(labels: np.ndarray, regions: list, doors: list, names:
             name = names[other][0]
             if name and not is_corridor_name(name) and text_role(name) == "name":
                 continue
-            if d.width < ratio * shape(other).width or shape(other).width > 1.3 * shape(keep).width:
+            both = other in corridors
+            if not both and (d.width < ratio * shape(other).width or shape(other).width > 1.6 * shape(keep).width):
                 continue  # a real door is narrower than the room behind it, and rooms are wider than corridors
+            if both and d.width < ratio * min(shape(other).width, shape(keep).width):
+                continue
             y0, x0, crop = d.pixels
             view = labels[y0:y0 + crop.shape[0], x0:x0 + crop.shape[1]]
             view[crop] = keep

@@ -49,6 +49,11 @@ def find_doors(door: np.ndarray, window: np.ndarray, rooms: np.ndarray, outside:
             pixels = (y0, x0, region)
             if len(ids) >= 2:
                 out.append(DoorRegion(centre, width, (int(ids[0]), int(ids[1])), "door", None, pixels))
+                # an L- or T-shaped region at a corridor junction touches three spaces: keep each link
+                counts = np.sort(counts[counts >= min_contact])[::-1]
+                for extra, n in zip(ids[2:], counts[2:]):
+                    if n >= 0.3 * counts[1]:
+                        out.append(DoorRegion(centre, width, (int(ids[0]), int(extra)), "door", None, pixels))
             elif len(ids) == 1 and outdoors:
                 kind = "window" if is_window else "entrance"
                 out.append(DoorRegion(centre, width, (int(ids[0]),), "opening", kind, pixels))

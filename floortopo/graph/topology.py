@@ -72,11 +72,13 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
         for r in d.rooms:
             door_count[r] = door_count.get(r, 0) + 1
     corridor_labels = set()
+    door_widths = [d.width for d in doors if d.kind == "door"]
+    min_width = max(2.5 * masks.thickness, 0.5 * float(np.median(door_widths)) if door_widths else 0.0)
     for r in regions:
         x, y, w, h = r.bbox
         shape = region_shape(labels[y:y + h, x:x + w] == r.label)
         if is_corridor(named[r.label][0], shape, door_count.get(r.label, 0),
-                       min_elongation=options.min_elongation, min_doors=options.min_doors):
+                       min_elongation=options.min_elongation, min_doors=options.min_doors, min_width=min_width):
             corridor_labels.add(r.label)
     merge_corridor_pieces(labels, regions, doors, named, corridor_labels)
     lap("corridors")

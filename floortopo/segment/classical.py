@@ -240,13 +240,16 @@ def _junction(walls: np.ndarray, x: int, y: int, gw: int, gh: int, thickness: fl
     reach = int(1.6 * gw)
     t = int(np.ceil(thickness)) + 2
     ends = ((max(0, x - t), x), (x + gw, x + gw + t))
-    for sign in (-1, 1):
+
+    def channel(sign):
         rows = slice(max(0, y - reach), y) if sign < 0 else slice(y + gh, min(h, y + gh + reach))
-        strips = [walls[rows, a:b] for a, b in ends]
-        if all(s.size and s.any(axis=1).mean() >= 0.7 for s in strips) and \
-                _wall_across(walls, x + gw // 2, y, gh, -sign, 4 * gw):
-            return True
-    return False
+        return all(s.size and s.any(axis=1).mean() >= 0.7 for s in (walls[rows, a:b] for a, b in ends))
+
+    up, down = channel(-1), channel(1)
+    if up and down:
+        return True  # a corridor crossing the gap's line: walls run on to both sides
+    return (up and _wall_across(walls, x + gw // 2, y, gh, 1, 4 * gw)) or \
+        (down and _wall_across(walls, x + gw // 2, y, gh, -1, 4 * gw))
 
 
 def _wall_across(walls: np.ndarray, col: int, y: int, gh: int, sign: int, reach: float) -> bool:
