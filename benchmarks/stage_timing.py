@@ -36,7 +36,7 @@ result = pipe.run(image)
 total = time.perf_counter() - t0
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 print(json.dumps({"mp": image.shape[0] * image.shape[1] / 1e6, "total": total, "peak_mib": peak,
-                  "rooms": len(result.map.nodes_of("room")), **result.timings}))
+                  **result.timings, "room_nodes": len(result.map.nodes_of("room"))}))
 """
 
 
@@ -58,12 +58,12 @@ def main() -> None:
     lines = ["# Per-stage time and peak memory", "",
              f"`python benchmarks/stage_timing.py --sizes {args.sizes} --segmenter {args.segmenter}`; one fresh "
              "process per size, 2-core machine, OCR off. Times in ms; graph = sum of the graph stages.", "",
-             "| MP | segment | " + " | ".join(GRAPH_STAGES) + " | graph | graph ms/MP | peak RSS MiB | rooms |",
+             "| MP | segment | " + " | ".join(GRAPH_STAGES) + " | graph | graph ms/MP | peak RSS MiB | room nodes |",
              "|---" * (len(GRAPH_STAGES) + 6) + "|"]
     for r in rows:
         stages = " | ".join(f"{r[k] * 1000:.0f}" for k in GRAPH_STAGES)
         lines.append(f"| {r['mp']:.2f} | {r['segment'] * 1000:.0f} | {stages} | {r['graph'] * 1000:.0f} | "
-                     f"{r['graph'] / r['mp'] * 1000:.0f} | {r['peak_mib']:.0f} | {r['rooms']} |")
+                     f"{r['graph'] / r['mp'] * 1000:.0f} | {r['peak_mib']:.0f} | {r['room_nodes']} |")
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "stage_timing.md").write_text("\n".join(lines) + "\n")
 

@@ -73,7 +73,7 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
             door_count[r] = door_count.get(r, 0) + 1
     corridor_labels = set()
     door_widths = [d.width for d in doors if d.kind == "door"]
-    min_width = max(2.5 * masks.thickness, 0.5 * float(np.median(door_widths)) if door_widths else 0.0)
+    min_width = 0.4 * float(np.median(door_widths)) if door_widths else 0.0  # people fit through doors
     for r in regions:
         x, y, w, h = r.bbox
         shape = region_shape(labels[y:y + h, x:x + w] == r.label)
