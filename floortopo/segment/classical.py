@@ -114,20 +114,21 @@ def measure_wall_thickness(ink: np.ndarray) -> float:
     """Typical wall thickness: the thickness of the thickest long strokes, robust to text."""
     import cv2
 
-    filled = fill_bands(ink, 12)
-    dist = cv2.distanceTransform(filled.astype(np.uint8), cv2.DIST_L2, 5)
+    filled = fill_bands(ink, 12).astype(np.uint8)
+    dist = cv2.distanceTransform(filled, cv2.DIST_L2, 5)
+    # only long straight strokes count (walls; not text, arcs or blobs of furniture)
+    long = cv2.morphologyEx(filled, cv2.MORPH_OPEN, np.ones((1, 41), np.uint8)) | \
+        cv2.morphologyEx(filled, cv2.MORPH_OPEN, np.ones((41, 1), np.uint8))
     # local maxima of the distance along strokes give half-thicknesses; weight by how common
-    ridge = dist[(dist >= 1) & (dist >= cv2.dilate(dist, np.ones((3, 3), np.uint8)) - 1e-3)]
+    ridge = dist[(dist >= 1) & (dist >= cv2.dilate(dist, np.ones((3, 3), np.uint8)) - 1e-3) & (long > 0)]
     if ridge.size == 0:
         return 3.0
     values = np.round(2 * ridge)
     hist = np.bincount(values.astype(int))
     hist[:3] = 0
-    # walls dominate ink area at their thickness: weight counts by thickness (area of a ridge pixel)
-    weighted = hist * np.arange(len(hist))
-    if weighted.sum() == 0:
+    if hist.sum() == 0:
         return 3.0
-    return float(max(3, np.argmax(weighted)))
+    return float(max(3, np.argmax(hist)))  # the commonest thickness of long strokes
 
 
 def fill_bands(ink: np.ndarray, max_width: float) -> np.ndarray:
