@@ -39,9 +39,9 @@ def is_corridor(name: str | None, shape: Shape, doors: int, *, min_elongation: f
         return True
     if shape.width < min_width:
         return False  # a sliver between two walls, narrower than people walk
-    if shape.elongation >= 3 * min_elongation and doors >= min_doors and shape.width >= 2 * min_width:
+    if shape.elongation >= 3 * min_elongation and doors >= 2 * min_doors and shape.width >= 2 * min_width:
         return True  # no room is that long and thin: a name in it came with a room merged into it
-        # (a room cluttered with furniture drawn as walls measures long and thin too, but narrow)
+        # (a room cluttered with furniture drawn as walls measures long and thin too, but has few doors)
     if name and text_role(name) == "name":
         return False
     long_and_thin = shape.elongation >= min_elongation and doors >= min_doors
