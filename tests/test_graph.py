@@ -106,6 +106,14 @@ def test_corridor_graph_loop_has_four_corners():
         assert min(abs(x - 60), abs(x - 340)) <= 10 and min(abs(y - 60), abs(y - 340)) <= 10
 
 
+def test_corridor_graph_loop_with_entrance_stub_keeps_all_corners():
+    ring = band((700, 1000), [(280, 260, 940, 300), (280, 575, 940, 615), (280, 260, 320, 615), (900, 260, 940, 615),
+                              (60, 417, 300, 457)])
+    g = corridor_graph(ring)
+    degrees = sorted(g.degree(i) for i in range(len(g.nodes)))
+    assert degrees == [1, 2, 2, 2, 2, 3]
+
+
 def test_corridor_graph_empty():
     assert corridor_graph(np.zeros((10, 10), bool)).nodes == []
 
@@ -140,7 +148,8 @@ def test_corridor_rules():
     assert is_corridor("Corridor 2600", square, doors=1)  # named corridors are corridors
     assert not is_corridor("Radiology", Shape(width=60, elongation=5), doors=5)
     # far longer and thinner than any room: a room merged into a corridor lent it its name
-    assert is_corridor("Radiology", Shape(width=40, elongation=30), doors=5)
+    assert is_corridor("Radiology", Shape(width=40, elongation=30), doors=7)
+    assert not is_corridor("Canteen", Shape(width=40, elongation=30), doors=3)  # furniture makes rings
     assert is_corridor("Carridor 5400", square, doors=1)  # an OCR slip is still a corridor
     assert is_corridor("2600", long_thin, doors=4)  # a bare number is no room name
     shape = region_shape(band((100, 400), [(10, 30, 390, 70)]))

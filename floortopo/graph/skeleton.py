@@ -244,6 +244,8 @@ def _split_corners(g: SkeletonGraph, angle: float, width: float) -> None:
             new_edges.append((a, b, length, poly))
             continue
         simple = cv2.approxPolyDP(pts.reshape(-1, 1, 2), max(2.0, 0.25 * width), False)[:, 0, :]
+        if np.allclose(pts[0], pts[-1]) and not np.allclose(simple[-1], pts[-1]):
+            simple = np.vstack([simple, pts[-1:]])  # a ring: OpenCV drops the repeated end point
         cuts = []
         for k in range(1, len(simple) - 1):
             v1, v2 = simple[k] - simple[k - 1], simple[k + 1] - simple[k]
