@@ -27,7 +27,7 @@ def corridor_width(mask: np.ndarray) -> float:
 
 
 def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle: float = 40.0,
-                   wide_ratio: float = 1.6) -> SkeletonGraph:
+                   wide_ratio: float = 1.9) -> SkeletonGraph:
     """Skeletonise a corridor region and reduce it to a graph of intersections.
 
     Spurs shorter than the corridor width are pruned (the forks a skeleton grows into corners),
