@@ -25,10 +25,10 @@ TEST_SEED = 777
 TARGETS = "rooms >= 99 %, doors >= 98 %, intersections >= 95 %, FP <= 2 %, names >= 95 %, adjacency >= 97 %"
 
 
-def run_synthetic(pipe: Pipeline, n: int) -> tuple[TopologyScore, float]:
+def run_synthetic(pipe: Pipeline, n: int, style: str = "hospital") -> tuple[TopologyScore, float]:
     total, t0 = TopologyScore(), time.perf_counter()
     for i in range(n):
-        plan = generate_plan("hospital", seed=TEST_SEED, index=i)
+        plan = generate_plan(style, seed=TEST_SEED, index=i)
         total.add(score_maps(pipe.run(plan.image).map, plan.map))
     return total, (time.perf_counter() - t0) / n
 
@@ -50,10 +50,12 @@ def main() -> None:
     ap.add_argument("--segmenters", default="classical")
     ap.add_argument("--n", type=int, default=50)
     ap.add_argument("--ocr", default="rapidocr")
+    ap.add_argument("--residential", type=int, default=20, help="residential plans too (0: none)")
     ap.add_argument("--r3d", default=str(Path(__file__).resolve().parents[2] / "shared" / "data" / "r3d"))
     args = ap.parse_args()
     lines = ["# Topology (Table III on our data)", "",
-             f"Command: `python benchmarks/topology.py --segmenters {args.segmenters} --n {args.n} --ocr {args.ocr}`.",
+             f"Command: `python benchmarks/topology.py --segmenters {args.segmenters} --n {args.n} --ocr {args.ocr} "
+             f"--residential {args.residential}`.",
              f"Synthetic: {args.n} hospital plans, seed {TEST_SEED} (test seed; tuning used seed 5000). "
              f"Targets for `classical` there: {TARGETS}.", ""]
     raw = {}
@@ -63,6 +65,12 @@ def main() -> None:
         lines += [f"## `{name}` on synthetic hospital plans ({syn_s:.1f} s/plan)", "", syn.table(), ""]
         print(name, "synthetic\n" + syn.table())
         raw[name] = {"synthetic": syn.as_dict()}
+        if args.residential:
+            res, res_s = run_synthetic(pipe, args.residential, "residential")
+            lines += [f"## `{name}` on synthetic residential plans ({args.residential}, seed {TEST_SEED}, "
+                      f"{res_s:.1f} s/plan; no targets set)", "", res.table(), ""]
+            print(name, "residential\n" + res.table())
+            raw[name]["residential"] = res.as_dict()
         if Path(args.r3d).is_dir():
             r3d, r3d_s = run_r3d(pipe, Path(args.r3d))
             lines += [f"## `{name}` on R3D test (53 plans, {r3d_s:.1f} s/plan; rooms and doors only)", "",
