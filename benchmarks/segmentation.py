@@ -1,0 +1,83 @@
+"""Table I on the R3D test split (53 plans): per-class IoU / precision / recall / F-beta (beta^2 = 0.3),
+mIoU and mF-beta, at the DFPR/paper 512x512 protocol and at native resolution, with parameters and
+CPU inference time at 512x512 (torch and onnxruntime for networks).
+
+    python benchmarks/segmentation.py [--segmenters classical,cefrn] [--weights cefrn=runs/cefrn,...]
+
+Networks without trained weights are skipped with a note. Writes benchmarks/results/segmentation.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from floortopo.classes import to_paper_classes
+from floortopo.datasets import R3D
+from floortopo.errors import WeightsError
+from floortopo.metrics import confusion, scores
+from floortopo.segment import create_segmenter
+
+RESULTS = Path(__file__).parent / "results"
+PAPER_CEFRN = "paper's CEFRN row: wall IoU 0.8546, door IoU 0.7102"
+
+
+def evaluate(seg, ds) -> tuple[dict, dict, float]:
+    cm512, cm_native, seconds = np.zeros((3, 3), np.int64), np.zeros((3, 3), np.int64), 0.0
+    for sample in ds:
+        truth = sample.paper_mask
+        t0 = time.perf_counter()
+        pred = to_paper_classes(seg.segment(sample.image))
+        seconds += time.perf_counter() - t0
+        cm_native += confusion(pred, truth)
+        small = cv2.resize(sample.image, (512, 512), interpolation=cv2.INTER_AREA)
+        cm512 += confusion(to_paper_classes(seg.segment(small)),
+                           cv2.resize(truth, (512, 512), interpolation=cv2.INTER_NEAREST))
+    return scores(cm512), scores(cm_native), seconds / len(ds)
+
+
+def row(name: str, protocol: str, s: dict, params: str, ms: str) -> str:
+    iou, pre, rec, fb = s["iou"], s["precision"], s["recall"], s["fbeta"]
+    return (f"| {name} | {protocol} | {params} | {iou[0]:.4f} | {iou[1]:.4f} | {pre[1]:.4f} | {rec[1]:.4f} | "
+            f"{fb[1]:.4f} | {iou[2]:.4f} | {pre[2]:.4f} | {rec[2]:.4f} | {fb[2]:.4f} | {s['miou']:.4f} | "
+            f"{s['mfbeta']:.4f} | {ms} |")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--segmenters", default="classical,cefrn,unetpp")
+    ap.add_argument("--weights", default="", help="name=FOLDER,... for networks trained outside the package")
+    ap.add_argument("--r3d", default=str(Path(__file__).resolve().parents[2] / "shared" / "data" / "r3d"))
+    args = ap.parse_args()
+    weights = dict(w.split("=", 1) for w in args.weights.split(",") if w)
+    ds = R3D(args.r3d, split="test")
+    lines = ["# Table I on R3D test (53 plans)", "",
+             f"`python benchmarks/segmentation.py --segmenters {args.segmenters}`; 2-core CPU. Classes: "
+             "background, wall, door (= R3D openings). 512: plan and truth resized to 512x512 (truth nearest); "
+             f"native: full resolution. ms: mean segment() time per plan at native size. For reference, the {PAPER_CEFRN}.",
+             "", "| segmenter | protocol | params (M) | bg IoU | wall IoU | wall Pre | wall Rec | wall Fβ | door IoU | "
+             "door Pre | door Rec | door Fβ | mIoU | mFβ | ms/plan |", "|" + "---|" * 15]
+    notes = []
+    for name in args.segmenters.split(","):
+        params = {} if name == "classical" else ({"weights": weights[name]} if name in weights else {})
+        seg = create_segmenter(name, **params)
+        try:
+            s512, snat, sec = evaluate(seg, ds)
+        except WeightsError as exc:
+            notes.append(f"- `{name}`: skipped — {exc}")
+            continue
+        n_params = "0" if name == "classical" else f"{sum(p.numel() for p in seg._load()[0].parameters()) / 1e6:.2f}"
+        lines.append(row(name, "512", s512, n_params, f"{sec * 1000:.0f}"))
+        lines.append(row(name, "native", snat, n_params, f"{sec * 1000:.0f}"))
+        print(lines[-2], lines[-1], sep="\n")
+    lines += [""] + notes
+    RESULTS.mkdir(exist_ok=True)
+    (RESULTS / "segmentation.md").write_text("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    main()
