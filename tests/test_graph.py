@@ -200,3 +200,9 @@ def test_reread_enlarges_regions_and_maps_boxes_back():
     assert b.bounds == pytest.approx((120, 215, 140, 230))
     kept = merge_texts([b], [box("Lift", 121, 215, 140, 230), box("WC", 300, 300, 320, 310)])
     assert [k.text for k in kept] == ["Lift", "WC"]
+
+
+def test_misread_figures_do_not_join_a_name():
+    name, _, _ = name_of([box("Nurse", 100, 100, 140, 112), box("Station", 96, 115, 144, 127),
+                          box("39 55gt", 100, 130, 140, 140)])
+    assert name == "Nurse Station"

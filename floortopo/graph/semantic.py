@@ -70,7 +70,11 @@ def name_of(boxes) -> tuple[str | None, str | None, tuple | None]:
         return None, None, None
     names.sort(key=lambda b: b.bounds[1])
     block = _main_block(names)
-    text = " ".join(w for w in (clean_words(b.text) for b in block) if w)
+    lines = [w for w in (clean_words(b.text) for b in block) if w]
+    # a stacked line joins the name only if it has a word in it ("Station"), not misread figures ("39 55gt")
+    lines = [w for k, w in enumerate(lines) if len(lines) == 1 or sum(c.isalpha() for c in w) >= 3
+             or re.fullmatch(r"[A-Za-z]{1,2}", w)]
+    text = " ".join(lines)
     if not text:
         return (number, number, numbers[0].centre) if number else (None, None, None)
     xs = [v for b in block for v in (b.bounds[0], b.bounds[2])]
