@@ -12,7 +12,7 @@ class DoorRegion:
     centre: tuple  # (x, y)
     width: float  # px, the long side of the region
     rooms: tuple  # room labels it joins (two for a door, one for an exterior opening)
-    kind: str  # "door" or "opening"
+    kind: str  # "door", "opening", or "stray" (joins nothing: its pixels belong to its one room)
     type: str | None = None  # for openings: "window" or "entrance"
     pixels: tuple = ()  # (y0, x0, bool crop) of the region, so a stage can fill it in
 
@@ -23,7 +23,8 @@ def find_doors(door: np.ndarray, window: np.ndarray, rooms: np.ndarray, outside:
 
     A region touching two rooms is a door between the two with most contact; one touching a
     room and the outside is an exterior opening (window if segmented as one, else entrance).
-    Regions touching a single room or none join nothing and are dropped.
+    A region with one room on every side is returned as ``kind="stray"`` (the caller gives its
+    pixels to that room); regions touching none are dropped.
     """
     import cv2
 
@@ -57,4 +58,6 @@ def find_doors(door: np.ndarray, window: np.ndarray, rooms: np.ndarray, outside:
             elif len(ids) == 1 and outdoors:
                 kind = "window" if is_window else "entrance"
                 out.append(DoorRegion(centre, width, (int(ids[0]),), "opening", kind, pixels))
+            elif len(ids) == 1:  # the same space on every side: a band that does not divide anything
+                out.append(DoorRegion(centre, width, (int(ids[0]),), "stray", None, pixels))
     return out

@@ -63,6 +63,11 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     outside = masks.free & ~footprint
     lap("rooms")
     doors = find_doors(masks.door, masks.window, labels, outside)
+    for d in doors:
+        if d.kind == "stray":  # free space again, so a corridor's skeleton runs on through it
+            y0, x0, crop = d.pixels
+            labels[y0:y0 + crop.shape[0], x0:x0 + crop.shape[1]][crop] = d.rooms[0]
+    doors = [d for d in doors if d.kind != "stray"]
     lap("doors")
     by_room = room_texts(texts, labels)
     named = {r.label: name_of(by_room.get(r.label, [])) for r in regions}
