@@ -112,23 +112,16 @@ def _block_rooms(rng, block, corridor) -> list[Space]:
     dlo, dhi = (y0, y1) if horizontal else (x0, x1)
     cuts = split_strips(rng, lo, hi, (95, 230))
     depth = dhi - dlo
-    front = None
-    if depth > 330:
-        front = int(rng.integers(140, min(230, depth - 140) + 1))
-    rooms = []
+    front = int(rng.integers(140, min(230, depth - 140) + 1)) if depth > 330 else None
     back_cuts = cuts if rng.random() < 0.6 else cuts[::2] + ([cuts[-1]] if len(cuts) % 2 == 0 else [])
-    for a, b in zip(cuts, cuts[1:]):
-        if front is None:
-            rooms.append(_rect(horizontal, a, b, dlo, dhi))
-            continue
+    if front is None:
+        rooms = [_rect(horizontal, a, b, dlo, dhi) for a, b in zip(cuts, cuts[1:])]
+    else:  # front rooms on the corridor side, back rooms (sometimes two strips wide) behind them
         near_lo = side in ("top", "left")
         split = dlo + front if near_lo else dhi - front
-        rooms.append(_rect(horizontal, a, b, *((dlo, split) if near_lo else (split, dhi))))
-    if front is not None:
-        near_lo = side in ("top", "left")
-        split = dlo + front if near_lo else dhi - front
-        for a, b in zip(back_cuts, back_cuts[1:]):
-            rooms.append(_rect(horizontal, a, b, *((split, dhi) if near_lo else (dlo, split))))
+        front_span, back_span = ((dlo, split), (split, dhi)) if near_lo else ((split, dhi), (dlo, split))
+        rooms = [_rect(horizontal, a, b, *front_span) for a, b in zip(cuts, cuts[1:])]
+        rooms += [_rect(horizontal, a, b, *back_span) for a, b in zip(back_cuts, back_cuts[1:])]
     return [Space("room", r, "room") for r in rooms]
 
 
