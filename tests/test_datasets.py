@@ -50,6 +50,9 @@ def test_cubicasa_parses_svg(data_dir):
         wall = sample.mask == WALL
         assert sample.image[wall].mean() < sample.image[sample.rooms > 0].mean() - 30
         assert {"kitchen", "bath"} <= {r["type"] for r in rooms}
+        doors, windows = sample.map.nodes_of("door"), [o for o in sample.map.nodes_of("opening") if o["type"] == "window"]
+        assert len(doors) >= 5 and len(windows) >= 3
+        assert all(len(d["rooms"]) == 2 for d in doors)
 
 
 def test_synthetic_loader(synth_dir):

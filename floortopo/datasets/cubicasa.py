@@ -114,4 +114,21 @@ def _rasterise(elements, shape):
             if e == kind:
                 cv2.fillPoly(mask, [np.round(pts).astype(np.int32)], value)
     rooms[mask > 0] = 0
+    _add_openings(fmap, mask, rooms, room_types)
     return mask, room_types, rooms, fmap
+
+
+def _add_openings(fmap, mask, rooms, room_types) -> None:
+    """Door and window nodes, with the spaces each touches (found on the rasterised labels)."""
+    from ..graph.doors import find_doors
+
+    outside = (room_types == 0) & (mask == 0)
+    for d in find_doors(mask == DOOR, mask == WINDOW, rooms, outside):
+        if d.kind == "stray":
+            continue
+        nid = f"{d.kind}:{len(fmap.nodes_of(d.kind))}"
+        node = {"id": nid, "kind": d.kind, "x": d.centre[0], "y": d.centre[1], "width": d.width,
+                "rooms": [f"room:{r - 1}" for r in d.rooms]}
+        if d.kind == "opening":
+            node["type"] = d.type
+        fmap.add_node(node)
