@@ -72,6 +72,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--threads", type=int, help="torch CPU threads")
     p.add_argument("--resume", action="store_true", help="continue from the checkpoint in --out")
+    p.add_argument("--max-minutes", type=float, help="stop (after a checkpoint) once this much time has passed")
     p.set_defaults(func=_train)
 
     p = sub.add_parser("segmenters", help="list the available segmenters")
@@ -159,7 +160,8 @@ def _train(args) -> int:
     from .segment.neural.train import train
 
     out = train(model_name=args.model, data=args.data, out=args.out, recipe=args.recipe, steps=args.steps,
-                val_every=args.val_every, seed=args.seed, resume=args.resume, threads=args.threads)
+                val_every=args.val_every, seed=args.seed, resume=args.resume, threads=args.threads,
+                max_minutes=args.max_minutes)
     print(f"checkpoint in {out}")
     return 0
 
