@@ -232,7 +232,8 @@ def plot_log(csv_path, png_path) -> None:
     sx = lambda s: int(m + (s - steps.min()) / max(1.0, np.ptp(steps)) * (W - 2 * m))
     sy = lambda v, top: int(H - m - v / max(top, 1e-9) * (H - 2 * m))
     cv2.rectangle(img, (m, m), (W - m, H - m), (0, 0, 0), 1)
-    smooth = np.convolve(loss, np.ones(min(25, len(loss))) / min(25, len(loss)), mode="same")
+    k = min(25, len(loss))
+    smooth = np.convolve(np.pad(loss, (k // 2, k - 1 - k // 2), mode="edge"), np.ones(k) / k, mode="valid")
     top = float(np.percentile(smooth, 99)) or 1.0
     pts = np.array([(sx(s), sy(min(v, top), top)) for s, v in zip(steps, smooth)], np.int32)
     cv2.polylines(img, [pts], False, (150, 150, 150), 1, cv2.LINE_AA)
