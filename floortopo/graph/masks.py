@@ -8,6 +8,7 @@ import numpy as np
 
 from ..classes import DOOR, WALL, WINDOW
 from ..errors import InvalidImageError
+from ..raster import drop_small
 
 
 @dataclass(frozen=True)
@@ -63,16 +64,9 @@ def denoise(classes, *, close_fraction: float = 0.5, min_door_fraction: float = 
     sealed = cv2.morphologyEx(barrier.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((k, k), np.uint8)) > 0
     wall = wall | (sealed & ~barrier)
     min_area = (min_door_fraction * t) ** 2
-    door = _drop_small(door, min_area)
-    window = _drop_small(window, min_area)
+    door = drop_small(door, min_area)
+    window = drop_small(window, min_area)
     free = ~(wall | door | window)
     return Masks(wall, door, window, free, t)
 
 
-def _drop_small(mask: np.ndarray, min_area: float) -> np.ndarray:
-    import cv2
-
-    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
-    keep = stats[:, cv2.CC_STAT_AREA] >= min_area
-    keep[0] = False
-    return keep[labels]

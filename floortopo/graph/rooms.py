@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..raster import border_labels
+
 
 @dataclass
 class Region:
@@ -60,10 +62,7 @@ def label_rooms(free: np.ndarray, *, min_area: float = 100.0, simplify: float = 
         free = free & footprint
     n, labels, stats, cents = cv2.connectedComponentsWithStats(free.astype(np.uint8), connectivity=4,
                                                                ltype=cv2.CV_32S)
-    border = np.zeros(n, bool)
-    for edge in (labels[0], labels[-1], labels[:, 0], labels[:, -1]):
-        border[np.unique(edge)] = True
-    keep = (~border) & (stats[:, cv2.CC_STAT_AREA] >= min_area)
+    keep = (~border_labels(labels, n)) & (stats[:, cv2.CC_STAT_AREA] >= min_area)
     keep[0] = False
     if footprint is not None:
         keep &= _open_fraction(labels, n, footprint) <= max_open
@@ -111,8 +110,6 @@ def exterior_mask(free: np.ndarray) -> np.ndarray:
     import cv2
 
     n, labels = cv2.connectedComponents(np.asarray(free, np.uint8), connectivity=4)
-    border = np.zeros(n, bool)
-    for edge in (labels[0], labels[-1], labels[:, 0], labels[:, -1]):
-        border[np.unique(edge)] = True
+    border = border_labels(labels, n)
     border[0] = False
     return border[labels]

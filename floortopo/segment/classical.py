@@ -16,6 +16,7 @@ import numpy as np
 
 from ..classes import DOOR, WALL, WINDOW
 from .base import Segmenter, check_positive
+from ..raster import border_labels, drop_small
 
 
 class ClassicalSegmenter(Segmenter):
@@ -140,11 +141,7 @@ def fill_bands(ink: np.ndarray, max_width: float) -> np.ndarray:
     dist = cv2.distanceTransform(paper, cv2.DIST_L2, 3)
     peak = np.zeros(n, np.float32)
     np.maximum.at(peak, labels.ravel(), dist.ravel())
-    h, w = ink.shape
-    touches = np.zeros(n, bool)
-    for edge in (labels[0], labels[-1], labels[:, 0], labels[:, -1]):
-        touches[np.unique(edge)] = True
-    narrow = (peak <= max_width / 2) & ~touches
+    narrow = (peak <= max_width / 2) & ~border_labels(labels, n)
     narrow[0] = False
     return ink | narrow[labels]
 
@@ -167,7 +164,7 @@ def wall_mask(ink: np.ndarray, thickness: float, *, min_length: float = 40.0) ->
     # in thin-line plans only pieces as wide as the walls count (leaves and arcs are about as thin)
     body = core if thickness < 6 else thick
     walls = lines | _reconstruct(body & cv2.dilate(filled, np.ones((3, 3), np.uint8)), lines)
-    return _drop_small(walls.astype(bool), min_area=max(40.0, 6 * thickness * thickness))
+    return drop_small(walls.astype(bool), min_area=max(40.0, 6 * thickness * thickness))
 
 
 def _line_elements(length: int) -> list[np.ndarray]:
@@ -190,15 +187,6 @@ def _reconstruct(candidates: np.ndarray, seeds: np.ndarray) -> np.ndarray:
     keep = hit | big
     keep[0] = False
     return keep[labels].astype(np.uint8)
-
-
-def _drop_small(mask: np.ndarray, min_area: float) -> np.ndarray:
-    import cv2
-
-    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
-    keep = stats[:, cv2.CC_STAT_AREA] >= min_area
-    keep[0] = False
-    return keep[labels]
 
 
 def window_bands(ink: np.ndarray, thickness: float, *, min_runs: int = 3) -> np.ndarray:
@@ -228,7 +216,7 @@ def window_bands(ink: np.ndarray, thickness: float, *, min_runs: int = 3) -> np.
         cand = cv2.morphologyEx(cand, cv2.MORPH_CLOSE, np.ones((band, 3), np.uint8))
         cand = cv2.erode(cand, np.ones((5, 1), np.uint8))  # the frame lines sit just outside the wall band
         out |= (cand > 0) if axis == 0 else (cand > 0).T
-    return _drop_small(out, min_area=2 * thickness * thickness)
+    return drop_small(out, min_area=2 * thickness * thickness)
 
 
 def _junction(walls: np.ndarray, x: int, y: int, gw: int, gh: int, thickness: float) -> bool:
