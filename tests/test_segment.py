@@ -4,7 +4,7 @@ import sys
 import numpy as np
 import pytest
 
-from floortopo.classes import DOOR, WALL, WINDOW, to_paper_classes
+from floortopo.classes import to_paper_classes
 from floortopo.errors import ConfigError, UnknownComponentError
 from floortopo.metrics import confusion, scores
 from floortopo.segment import create_segmenter, list_segmenters

@@ -168,7 +168,6 @@ def wall_mask(ink: np.ndarray, thickness: float, *, min_length: float = 40.0) ->
 
 
 def _line_elements(length: int) -> list[np.ndarray]:
-    import cv2
 
     horizontal = np.ones((1, length), np.uint8)
     vertical = np.ones((length, 1), np.uint8)

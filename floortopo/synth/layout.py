@@ -166,7 +166,6 @@ def place_on_piece(rng, piece, width: float, wall: int, *, where: str = "any", t
 
 def connect(rng, layout: Layout, start: list[int], *, door_width, symbol_for, min_piece: float) -> None:
     """Add doors until every space is reachable from ``start`` (breadth-first over shared walls)."""
-    from collections import deque
 
     n = len(layout.spaces)
     adj = {i: [] for i in range(n)}

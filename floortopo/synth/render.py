@@ -83,7 +83,6 @@ def opening_quad(op: Opening, wall: int) -> np.ndarray:
 
 def draw(layout: Layout, rng) -> Drawing:
     """Render ``layout``; the returned masks are the truth of the returned picture."""
-    import cv2
 
     mask, labels = rasterise(layout)
     paper = np.array([255, 255, 255]) - (rng.integers(0, 18, 3) if rng.random() < 0.4 else 0)
@@ -303,7 +302,6 @@ def _dimension_text(poly, scale, units, rng) -> str:
 
 
 def _furniture(img, layout: Layout, ink, rng, taken) -> None:
-    import cv2
 
     for k, space in enumerate(layout.spaces):
         if space.kind != "room" or k in layout.railings or rng.random() < 0.25:
@@ -372,7 +370,6 @@ def _stairs(img, inner, ink, rng, taken) -> None:
 
 def _margins(img, layout: Layout, ink, rng) -> None:
     """Dimension lines, a north arrow and a title outside the building."""
-    import cv2
     from PIL import Image, ImageDraw
 
     x0, y0, x1, y1 = ops.unary_union([s.polygon for s in layout.spaces]).bounds

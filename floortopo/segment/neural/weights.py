@@ -15,7 +15,6 @@ def save(model, folder, *, name: str, input_mode: str = "native", extra: dict | 
     """Write the weights and the constructor arguments (``model.config``) into ``folder``.
 
     ``half`` stores floating tensors as float16 (half the size; loading casts them back)."""
-    import torch
     from safetensors.torch import save_file
 
     folder = Path(folder)
