@@ -1,6 +1,7 @@
 """Table I on the R3D test split (53 plans): per-class IoU / precision / recall / F-beta (beta^2 = 0.3),
-mIoU and mF-beta, at the DFPR/paper 512x512 protocol and at native resolution, with parameters and
-CPU inference time at 512x512 (torch and onnxruntime for networks).
+mIoU and mF-beta, at the DFPR/paper 512x512 protocol and at native resolution, with parameters,
+the mean time per native plan (default runtime) and CPU inference time on one 512x512 plan for torch
+and onnxruntime side by side.
 
     python benchmarks/segmentation.py [--segmenters classical,cefrn] [--weights cefrn=runs/cefrn,...]
 
@@ -40,11 +41,29 @@ def evaluate(seg, ds) -> tuple[dict, dict, float]:
     return scores(cm512), scores(cm_native), seconds / len(ds)
 
 
-def row(name: str, protocol: str, s: dict, params: str, ms: str) -> str:
+def ms_at_512(name: str, params: dict, image: np.ndarray) -> dict:
+    """Median of 3 timed segment() calls (after a warm-up) on one 512x512 plan, per runtime."""
+    small = cv2.resize(image, (512, 512), interpolation=cv2.INTER_AREA)
+    runtimes = ["-"] if name == "classical" else ["torch", "onnx"]
+    out = {}
+    for runtime in runtimes:
+        seg = create_segmenter(name, **params, **({} if runtime == "-" else {"runtime": runtime}))
+        seg.segment(small)
+        times = []
+        for _ in range(3):
+            t0 = time.perf_counter()
+            seg.segment(small)
+            times.append(time.perf_counter() - t0)
+        out[runtime] = f"{1000 * float(np.median(times)):.0f}"
+    return out
+
+
+def row(name: str, protocol: str, s: dict, params: str, ms: str, ms512: dict) -> str:
     iou, pre, rec, fb = s["iou"], s["precision"], s["recall"], s["fbeta"]
+    at512 = ms512.get("-") or f"{ms512['torch']} / {ms512['onnx']}"
     return (f"| {name} | {protocol} | {params} | {iou[0]:.4f} | {iou[1]:.4f} | {pre[1]:.4f} | {rec[1]:.4f} | "
             f"{fb[1]:.4f} | {iou[2]:.4f} | {pre[2]:.4f} | {rec[2]:.4f} | {fb[2]:.4f} | {s['miou']:.4f} | "
-            f"{s['mfbeta']:.4f} | {ms} |")
+            f"{s['mfbeta']:.4f} | {ms} | {at512} |")
 
 
 def main() -> None:
@@ -58,9 +77,10 @@ def main() -> None:
     lines = ["# Table I on R3D test (53 plans)", "",
              f"`python benchmarks/segmentation.py --segmenters {args.segmenters}`; 2-core CPU. Classes: "
              "background, wall, door (= R3D openings). 512: plan and truth resized to 512x512 (truth nearest); "
-             f"native: full resolution. ms: mean segment() time per plan at native size. For reference, the {PAPER_CEFRN}.",
+             f"native: full resolution. ms/plan: mean segment() time per plan at native size (default runtime); "
+             "ms @512: one 512x512 plan, torch / onnxruntime. For reference, the {PAPER_CEFRN}.",
              "", "| segmenter | protocol | params (M) | bg IoU | wall IoU | wall Pre | wall Rec | wall Fβ | door IoU | "
-             "door Pre | door Rec | door Fβ | mIoU | mFβ | ms/plan |", "|" + "---|" * 15]
+             "door Pre | door Rec | door Fβ | mIoU | mFβ | ms/plan | ms @512 |", "|" + "---|" * 16]
     notes = []
     for name in args.segmenters.split(","):
         params = {} if name == "classical" else ({"weights": weights[name]} if name in weights else {})
@@ -71,8 +91,9 @@ def main() -> None:
             notes.append(f"- `{name}`: skipped — {exc}")
             continue
         n_params = "0" if name == "classical" else f"{sum(p.numel() for p in seg._load()[0].parameters()) / 1e6:.2f}"
-        lines.append(row(name, "512", s512, n_params, f"{sec * 1000:.0f}"))
-        lines.append(row(name, "native", snat, n_params, f"{sec * 1000:.0f}"))
+        ms512 = ms_at_512(name, params, ds[0].image)
+        lines.append(row(name, "512", s512, n_params, f"{sec * 1000:.0f}", ms512))
+        lines.append(row(name, "native", snat, n_params, f"{sec * 1000:.0f}", ms512))
         print(lines[-2], lines[-1], sep="\n")
     lines += [""] + notes
     RESULTS.mkdir(exist_ok=True)

@@ -73,6 +73,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--threads", type=int, help="torch CPU threads")
     p.add_argument("--resume", action="store_true", help="continue from the checkpoint in --out")
     p.add_argument("--max-minutes", type=float, help="stop (after a checkpoint) once this much time has passed")
+    p.add_argument("--precision", choices=["fp32", "bf16"],
+                   help="override the recipe's (cpu: bf16 autocast, paper: fp32)")
     p.set_defaults(func=_train)
 
     p = sub.add_parser("segmenters", help="list the available segmenters")
@@ -161,7 +163,7 @@ def _train(args) -> int:
 
     out = train(model_name=args.model, data=args.data, out=args.out, recipe=args.recipe, steps=args.steps,
                 val_every=args.val_every, seed=args.seed, resume=args.resume, threads=args.threads,
-                max_minutes=args.max_minutes)
+                max_minutes=args.max_minutes, precision=args.precision)
     print(f"checkpoint in {out}")
     return 0
 

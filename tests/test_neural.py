@@ -5,7 +5,7 @@ import pytest
 
 torch = pytest.importorskip("torch")
 
-from floortopo.errors import UnknownComponentError, WeightsError  # noqa: E402
+from floortopo.errors import ConfigError, UnknownComponentError, WeightsError  # noqa: E402
 from floortopo.segment import create_segmenter  # noqa: E402
 from floortopo.segment.neural import MODELS, count_parameters, create_model  # noqa: E402
 from floortopo.segment.neural import weights as wio  # noqa: E402
@@ -136,3 +136,34 @@ def test_train_checkpoints_and_resumes(tmp_path):
     assert [r.split(",")[0] for r in rows[1:]] == ["1", "2", "3", "4"]
     model, config = wio.load(tmp_path)
     assert config["step"] == 4 and config["input_mode"] == "native"
+
+
+def test_segment_many_equals_one_by_one(tmp_path):
+    wio.save(create_model("cefrn", base=4, depth=3).eval(), tmp_path, name="cefrn")
+    seg = create_segmenter("cefrn", weights=str(tmp_path), runtime="torch", tile=48, overlap=16)
+    rng = np.random.default_rng(1)
+    plans = [rng.integers(0, 255, shape, dtype=np.uint8) for shape in ((70, 90, 3), (40, 33, 3), (96, 50, 3))]
+    many = seg.segment_many(plans, batch=3)
+    for plan, out in zip(plans, many):
+        np.testing.assert_array_equal(out, seg.segment(plan))
+    with pytest.raises(ConfigError, match="batch"):
+        seg.segment_many(plans, batch=0)
+
+
+def test_door_focused_crops_hold_a_door():
+    from floortopo.segment.neural.train import _crop_corner
+
+    mask = np.zeros((300, 400), np.uint8)
+    mask[250:254, 370:380] = 2
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        y, x = _crop_corner(rng, mask, 64, door_focus=1.0)
+        assert (mask[y:y + 64, x:x + 64] == 2).any()
+        assert 0 <= y <= 300 - 64 and 0 <= x <= 400 - 64
+
+
+def test_train_rejects_unknown_precision(tmp_path):
+    from floortopo.segment.neural.train import train
+
+    with pytest.raises(ConfigError, match="precision must be fp32 or bf16"):
+        train(model_name="cefrn", data="synth:hospital:1", out=tmp_path, precision="fp16", progress=False)

@@ -33,6 +33,10 @@ class Segmenter:
             raise RuntimeError(f"{self.name} returned {out.dtype} {out.shape} for a {rgb.shape[:2]} image")
         return out
 
+    def segment_many(self, images, *, batch: int = 4) -> list[np.ndarray]:
+        """Class maps for many plans (networks stack tiles of several plans into one batch)."""
+        return [self.segment(image) for image in images]
+
     def _segment(self, rgb: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 

@@ -48,7 +48,7 @@ def supervised_loss(model, logp: torch.Tensor, target: torch.Tensor, *, kind: st
     total = fn(logp, target)
     for aux in getattr(model, "aux", []):
         if aux.shape[1] == logp.shape[1]:
-            total = total + fn(F.log_softmax(aux, dim=1), target)
+            total = total + fn(F.log_softmax(aux.float(), dim=1), target)
         elif room_target is not None:
-            total = total + cross_entropy(F.log_softmax(aux, dim=1), room_target)
+            total = total + cross_entropy(F.log_softmax(aux.float(), dim=1), room_target)
     return total

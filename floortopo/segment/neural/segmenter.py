@@ -46,6 +46,16 @@ class NeuralSegmenter(Segmenter):
         return self._model, self._config
 
     def _segment(self, rgb: np.ndarray) -> np.ndarray:
+        return self._segment_all([rgb], batch=1)[0]
+
+    def segment_many(self, images, *, batch: int = 4) -> list[np.ndarray]:
+        """Class maps for many plans; tiles from all of them go through the network ``batch`` at a time."""
+        from ...imageio import load_image
+
+        check_positive(type(self).__name__, batch=batch)
+        return self._segment_all([load_image(i) for i in images], batch=int(batch))
+
+    def _segment_all(self, rgbs: list, batch: int) -> list[np.ndarray]:
         import cv2
 
         if self.runtime not in RUNTIMES:
@@ -53,14 +63,15 @@ class NeuralSegmenter(Segmenter):
                               f"Got {self.runtime!r} instead.")
         check_positive(type(self).__name__, tile=self.tile)
         _, config = self._load()
-        h, w = rgb.shape[:2]
-        if config.get("input_mode") == "resize512":
-            small = cv2.resize(rgb, (512, 512), interpolation=cv2.INTER_AREA)
-            probs = self.predict_probs(small)
-            probs = np.stack([cv2.resize(p, (w, h), interpolation=cv2.INTER_LINEAR) for p in probs])
-        else:
-            probs = self.predict_probs(rgb)
-        return probs.argmax(0).astype(np.uint8)
+        if config.get("input_mode") != "resize512":
+            return [p.argmax(0).astype(np.uint8) for p in self._predict_all(rgbs, batch)]
+        small = [cv2.resize(rgb, (512, 512), interpolation=cv2.INTER_AREA) for rgb in rgbs]
+        out = []
+        for rgb, probs in zip(rgbs, self._predict_all(small, batch)):
+            h, w = rgb.shape[:2]
+            out.append(np.stack([cv2.resize(p, (w, h), interpolation=cv2.INTER_LINEAR) for p in probs])
+                       .argmax(0).astype(np.uint8))
+        return out
 
     def _tile_size(self) -> int:
         """The tile, capped where the exported ONNX graph has no pooling ahead of position attention:
@@ -74,32 +85,37 @@ class NeuralSegmenter(Segmenter):
 
     def predict_probs(self, rgb: np.ndarray) -> np.ndarray:
         """(classes, H, W) float32 class probabilities, averaged over overlapping tiles."""
-        h, w = rgb.shape[:2]
+        return self._predict_all([rgb], batch=1)[0]
+
+    def _predict_all(self, rgbs: list, batch: int) -> list[np.ndarray]:
+        """Probabilities for each plan; tiles of one padded shape are stacked ``batch`` at a time."""
         t = self._tile_size()
         step = max(16, t - int(self.overlap))
-        ys = list(range(0, max(1, h - t), step)) + [max(0, h - t)] if h > t else [0]
-        xs = list(range(0, max(1, w - t), step)) + [max(0, w - t)] if w > t else [0]
-        acc = None
-        weight = np.zeros((h, w), np.float32)
-        for y in sorted(set(ys)):
-            for x in sorted(set(xs)):
-                crop = rgb[y:y + t, x:x + t]
-                p = self._run_tile(crop)
-                if acc is None:
-                    acc = np.zeros((p.shape[0], h, w), np.float32)
-                acc[:, y:y + crop.shape[0], x:x + crop.shape[1]] += p
-                weight[y:y + crop.shape[0], x:x + crop.shape[1]] += 1
-        return acc / weight
+        groups: dict[tuple, list] = {}
+        for k, rgb in enumerate(rgbs):
+            h, w = rgb.shape[:2]
+            for y in _starts(h, t, step):
+                for x in _starts(w, t, step):
+                    ch, cw = min(t, h - y), min(t, w - x)
+                    groups.setdefault((-(-ch // 16) * 16, -(-cw // 16) * 16), []).append((k, y, x, ch, cw))
+        acc = [None] * len(rgbs)
+        weight = [np.zeros(rgb.shape[:2], np.float32) for rgb in rgbs]
+        for (H, W), jobs in groups.items():
+            for i in range(0, len(jobs), batch):
+                chunk = jobs[i:i + batch]
+                x = np.full((len(chunk), H, W, 3), 255, np.uint8)  # white paper around the tile
+                for j, (k, y0, x0, ch, cw) in enumerate(chunk):
+                    x[j, :ch, :cw] = rgbs[k][y0:y0 + ch, x0:x0 + cw]
+                logp = self._run((x.astype(np.float32) / 255.0).transpose(0, 3, 1, 2))
+                for j, (k, y0, x0, ch, cw) in enumerate(chunk):
+                    if acc[k] is None:
+                        acc[k] = np.zeros((logp.shape[1], *rgbs[k].shape[:2]), np.float32)
+                    acc[k][:, y0:y0 + ch, x0:x0 + cw] += np.exp(logp[j, :, :ch, :cw])
+                    weight[k][y0:y0 + ch, x0:x0 + cw] += 1
+        return [a / wt for a, wt in zip(acc, weight)]
 
-    def _run_tile(self, crop: np.ndarray) -> np.ndarray:
-        """Pad a tile to a multiple of 16 with white paper, run the network, crop the probabilities."""
-        h, w = crop.shape[:2]
-        H, W = -(-h // 16) * 16, -(-w // 16) * 16
-        x = np.full((H, W, 3), 255, np.uint8)
-        x[:h, :w] = crop
-        batch = (x.astype(np.float32) / 255.0).transpose(2, 0, 1)[None]
-        logp = self._onnx(batch) if self.runtime in ("auto", "onnx") else self._torch(batch)
-        return np.exp(logp[0, :, :h, :w])
+    def _run(self, batch: np.ndarray) -> np.ndarray:
+        return self._onnx(batch) if self.runtime in ("auto", "onnx") else self._torch(batch)
 
     def _torch(self, batch: np.ndarray) -> np.ndarray:
         import torch
@@ -112,6 +128,13 @@ class NeuralSegmenter(Segmenter):
         if self._session is None:
             self._session = onnx_session(self._load()[0])
         return self._session.run(None, {"image": batch})[0]
+
+
+def _starts(n: int, t: int, step: int) -> list[int]:
+    """Tile origins along one axis: every ``step`` px, the last flush with the end."""
+    if n <= t:
+        return [0]
+    return sorted(set(range(0, n - t, step)) | {n - t})
 
 
 def export_onnx(model, path_or_buffer, *, size: int | None = None) -> None:

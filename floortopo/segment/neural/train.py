@@ -2,8 +2,9 @@
 
 Recipes (``RECIPES``):
 - ``paper``: inputs resized to 512x512, batch 1, Adam lr 1e-4 fixed, 40k iterations, recall loss.
-- ``cpu``: random 256-px crops at native scale, batch 4, Adam lr 1e-3 with cosine decay to 1e-5,
-  recall loss — what 2 CPU cores can do in a session.
+- ``cpu``: random 256-px crops at native scale (three in ten centred near a door, the rare class),
+  batch 4, Adam lr 1e-3 with cosine decay to 1e-5, recall loss, bfloat16 autocast and channels-last
+  (about 3x faster than float32 on a CPU with AMX / AVX-512 BF16) — what 2 CPU cores can do in a session.
 Validation uses the last tenth of the **train** split (never the test split).
 """
 
@@ -30,11 +31,13 @@ class Recipe:
     final_lr: float
     steps: int
     loss: str = "recall"
+    door_focus: float = 0.0  # share of crops placed around a door pixel
+    precision: str = "fp32"  # "fp32" or "bf16" (autocast)
 
 
 RECIPES = {
     "paper": Recipe("resize512", 512, 1, 1e-4, 1e-4, 40_000),
-    "cpu": Recipe("native", 256, 4, 1e-3, 1e-5, 3_000),
+    "cpu": Recipe("native", 256, 4, 1e-3, 1e-5, 3_000, door_focus=0.3, precision="bf16"),
 }
 
 
@@ -81,7 +84,7 @@ def _sample(rng, image, mask, rooms, recipe: Recipe):
         mask = np.pad(mask, ((0, ph), (0, pw)))
         rooms = None if rooms is None else np.pad(rooms, ((0, ph), (0, pw)))
         h, w = mask.shape
-    y, x = rng.integers(0, h - s + 1), rng.integers(0, w - s + 1)
+    y, x = _crop_corner(rng, mask, s, recipe.door_focus)
     image, mask = image[y:y + s, x:x + s], mask[y:y + s, x:x + s]
     rooms = None if rooms is None else rooms[y:y + s, x:x + s]
     k = int(rng.integers(4))
@@ -96,14 +99,29 @@ def _sample(rng, image, mask, rooms, recipe: Recipe):
     return out
 
 
+def _crop_corner(rng, mask, s: int, door_focus: float) -> tuple[int, int]:
+    """Top-left corner of an s-px crop: uniform, or (with probability ``door_focus``) so that a random
+    door pixel lies somewhere inside it."""
+    h, w = mask.shape
+    if door_focus > 0 and rng.random() < door_focus:
+        ys, xs = np.nonzero(mask == 2)
+        if len(ys):
+            i = int(rng.integers(len(ys)))
+            y = int(np.clip(ys[i] - rng.integers(s), 0, h - s))
+            x = int(np.clip(xs[i] - rng.integers(s), 0, w - s))
+            return y, x
+    return int(rng.integers(0, h - s + 1)), int(rng.integers(0, w - s + 1))
+
+
 def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | None = None,
           val_every: int = 200, seed: int = 0, resume: bool = False, threads: int | None = None,
           model_args: dict | None = None, progress: bool = True, device: str = "cpu",
-          max_minutes: float | None = None, log=print) -> Path:
+          max_minutes: float | None = None, precision: str | None = None, log=print) -> Path:
     """Train ``model_name`` and write checkpoints under ``out`` (``model.safetensors`` +
     ``config.json`` + ``optimizer.pt`` + ``state.json``), a CSV log and a plot. Returns ``out``.
 
-    ``max_minutes`` stops early (after a checkpoint) so a run fits a lease; ``--resume`` goes on."""
+    ``max_minutes`` stops early (after a checkpoint) so a run fits a lease; ``--resume`` goes on.
+    ``precision`` ("fp32" / "bf16") overrides the recipe's; weights are kept in float32 either way."""
     import torch
 
     from . import create_model
@@ -113,6 +131,10 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
     if recipe not in RECIPES:
         raise ConfigError(f"recipe must be one of {sorted(RECIPES)}, got {recipe!r}")
     rec = RECIPES[recipe] if steps is None else replace(RECIPES[recipe], steps=steps)
+    if precision is not None:
+        if precision not in ("fp32", "bf16"):
+            raise ConfigError(f"precision must be fp32 or bf16, got {precision!r}")
+        rec = replace(rec, precision=precision)
     if threads:
         torch.set_num_threads(threads)
     torch.manual_seed(seed)
@@ -122,12 +144,12 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
     images, masks, rooms = load_training_data(data, seed=seed)
     n_val = max(1, len(images) // 10)
     train_idx, val_idx = list(range(len(images) - n_val)), list(range(len(images) - n_val, len(images)))
-    model = create_model(model_name, **(model_args or {})).to(device)
+    model = _prepare(create_model(model_name, **(model_args or {})), device, rec)
     opt = torch.optim.Adam(model.parameters(), lr=rec.lr)
     start = 0
     if resume and (out / "state.json").is_file():
         model, _ = wio.load(out)
-        model = model.to(device)
+        model = _prepare(model, device, rec)
         opt = torch.optim.Adam(model.parameters(), lr=rec.lr)
         if (out / "optimizer.pt").is_file():  # absent after a GPU run returned its weights only
             opt.load_state_dict(torch.load(out / "optimizer.pt", weights_only=True))
@@ -152,11 +174,13 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
                      for i in rng.choice(train_idx, size=rec.batch)]
             x = torch.from_numpy(np.stack([b[0] for b in batch]).astype(np.float32) / 255).permute(0, 3, 1, 2)
             y = torch.from_numpy(np.stack([b[1] for b in batch]).astype(np.int64))
-            x, y = x.to(device), y.to(device)
+            x, y = _to_input(x, device, rec), y.to(device)
             room_y = None
             if all(b[2] is not None for b in batch):
                 room_y = torch.from_numpy(np.stack([b[2] for b in batch]).astype(np.int64)).to(device)
-            loss = supervised_loss(model, model(x), y, kind=rec.loss, room_target=room_y)
+            with _autocast(device, rec):
+                logp = model(x)
+            loss = supervised_loss(model, logp.float(), y, kind=rec.loss, room_target=room_y)
             opt.zero_grad()
             loss.backward()
             opt.step()
@@ -179,6 +203,26 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
                 break
     plot_log(log_path, out / "log.png")
     return out
+
+
+def _prepare(model, device: str, rec: Recipe):
+    import torch
+
+    model = model.to(device)
+    return model.to(memory_format=torch.channels_last) if rec.precision == "bf16" else model
+
+
+def _to_input(x, device: str, rec: Recipe):
+    import torch
+
+    x = x.to(device)
+    return x.contiguous(memory_format=torch.channels_last) if rec.precision == "bf16" else x
+
+
+def _autocast(device: str, rec: Recipe):
+    import torch
+
+    return torch.autocast(device_type=device.split(":")[0], dtype=torch.bfloat16, enabled=rec.precision == "bf16")
 
 
 def _progress(it, enabled: bool):
@@ -209,7 +253,9 @@ def _validate(model, images, masks, rec: Recipe, device: str = "cpu"):
             H, W = -(-h // 16) * 16, -(-w // 16) * 16
             x = np.full((H, W, 3), 255, np.uint8)
             x[:h, :w] = image
-            logp = model(torch.from_numpy(x.astype(np.float32) / 255).permute(2, 0, 1)[None].to(device))
+            x = _to_input(torch.from_numpy(x.astype(np.float32) / 255).permute(2, 0, 1)[None], device, rec)
+            with _autocast(device, rec):
+                logp = model(x)
             cm += confusion(logp[0].argmax(0).cpu().numpy()[:h, :w], mask)
     s = scores(cm)
     return float(s["iou"][1]), float(s["iou"][2])
