@@ -57,6 +57,21 @@ class TopologyScore:
         out["adjacency"] = {"correct": self.adjacency_correct, "total": self.adjacency_total}
         return out
 
+    @classmethod
+    def from_dict(cls, d: dict) -> "TopologyScore":
+        """Inverse of :meth:`as_dict`."""
+        return cls(*(Counts(**d[k]) for k in ("rooms", "doors", "intersections")),
+                   d["names"]["correct"], d["names"]["total"], d["adjacency"]["correct"], d["adjacency"]["total"])
+
+    def percentages(self) -> dict:
+        """TP % per node kind, FP % for intersections, names and adjacency (None where undefined)."""
+        pct = lambda a, b: 100 * a / b if b else None  # noqa: E731
+        out = {k: pct(getattr(self, k).tp, getattr(self, k).truth) for k in ("rooms", "doors", "intersections")}
+        out["intersection_fp"] = pct(self.intersections.fp, self.intersections.truth)
+        out["names"] = pct(self.names_correct, self.names_total)
+        out["adjacency"] = pct(self.adjacency_correct, self.adjacency_total)
+        return out
+
     def table(self) -> str:
         """Rows as the paper's Table III (TP/truth and FP/truth), plus names and adjacency."""
         lines = ["| nodes | TP | FP | TP % | FP % |", "|---|---|---|---|---|"]

@@ -6,7 +6,7 @@ import pytest
 
 from floortopo.config import load_config
 from floortopo.errors import ConfigError, UnknownComponentError
-from floortopo.evaluate import score_maps
+from floortopo.evaluate import TopologyScore, score_maps
 from floortopo.mapschema import validate
 from floortopo.pipeline import Pipeline
 from floortopo.synth import generate_plan
@@ -65,6 +65,8 @@ def test_run_maps_a_synthetic_plan(plan, result):
     assert result.segmentation.shape == plan.mask.shape
     assert isinstance(result.graph, nx.Graph) and result.graph.number_of_nodes() == len(result.map.nodes)
     assert {"segment", "ocr", "rooms", "intersections"} <= set(result.timings)
+    back = TopologyScore.from_dict(score.as_dict())
+    assert back == score and back.percentages()["rooms"] == pytest.approx(100 * score.rooms.tp / score.rooms.truth)
 
 
 def test_inputs_in_every_form(plan):
