@@ -206,3 +206,30 @@ def test_misread_figures_do_not_join_a_name():
     name, _, _ = name_of([box("Nurse", 100, 100, 140, 112), box("Station", 96, 115, 144, 127),
                           box("39 55gt", 100, 130, 140, 140)])
     assert name == "Nurse Station"
+
+
+def _corridor_with_gap(room_behind: bool):
+    """A horizontal corridor (label 1, rows 40-60) with a 20-px bridged gap in its top wall at
+    x 100-120 leading to label 2: a room reaching past both ends of the gap, or a corridor stub
+    as wide as the gap."""
+    from floortopo.graph.doors import DoorRegion
+
+    labels = np.zeros((100, 300), np.int32)
+    labels[40:60, 10:290] = 1
+    if room_behind:
+        labels[5:36, 60:200] = 2
+    else:
+        labels[5:36, 100:120] = 2
+    crop = np.zeros((4, 20), bool)
+    crop[:] = True
+    return labels, DoorRegion((110.0, 38.0), 20.0, (1, 2), "door", None, (36, 100, crop))
+
+
+def test_a_gap_the_walls_go_on_from_is_a_corridor_cut_not_a_door():
+    from floortopo.graph.corridors import _continues_through
+
+    labels, door = _corridor_with_gap(room_behind=False)
+    assert _continues_through(labels, door, 2)
+    assert not _continues_through(labels, door, 1)  # the corridor runs on along the gap
+    labels, door = _corridor_with_gap(room_behind=True)
+    assert not _continues_through(labels, door, 2) and not _continues_through(labels, door, 1)

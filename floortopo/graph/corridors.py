@@ -49,12 +49,28 @@ def is_corridor(name: str | None, shape: Shape, doors: int, *, min_elongation: f
     return long_and_thin or busy
 
 
+def _continues_through(labels: np.ndarray, door, label: int) -> bool:
+    """Whether ``label``'s space right beside the door is no wider than the door along its axis:
+    walls go on from both ends of the gap, as in a corridor cut across (a room behind a door
+    reaches past at least one end)."""
+    y0, x0, crop = door.pixels
+    h, w = crop.shape
+    r = int(round(door.width))
+    along_x = w >= h
+    dy, dx = (r // 2, r) if along_x else (r, r // 2)
+    window = labels[max(0, y0 - dy):y0 + h + dy, max(0, x0 - dx):x0 + w + dx] == label
+    ys, xs = np.nonzero(window)
+    if not len(ys):
+        return False
+    return int(np.ptp(xs if along_x else ys)) + 1 <= 1.5 * door.width
+
+
 def merge_corridor_pieces(labels: np.ndarray, regions: list, doors: list, names: dict, corridors: set, *,
                           ratio: float = 0.75) -> None:
     """Undo false doors across a corridor: join two corridors, or a corridor and an unnamed
     neighbour at most 1.6 times as wide, when the "door" between them is nearly as wide as the
-    narrower (a junction or a corridor's end cut off by a gap the segmenter bridged). Updates all
-    arguments in place.
+    narrower (a junction or a corridor's end cut off by a gap the segmenter bridged) and the walls
+    on one side at least go on from both ends of it. Updates all arguments in place.
     """
     from .rooms import describe_region
 
@@ -79,7 +95,8 @@ def merge_corridor_pieces(labels: np.ndarray, regions: list, doors: list, names:
             if name and not is_corridor_name(name) and text_role(name) == "name":
                 continue
             both = other in corridors
-            if not both and (d.width < ratio * shape(other).width or shape(other).width > 1.6 * shape(keep).width):
+            if not both and (d.width < ratio * shape(other).width or shape(other).width > 1.6 * shape(keep).width
+                             or not (_continues_through(labels, d, other) or _continues_through(labels, d, keep))):
                 continue  # a real door is narrower than the room behind it, and rooms are wider than corridors
             if both and d.width < ratio * min(shape(other).width, shape(keep).width):
                 continue
