@@ -72,8 +72,10 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     by_room = room_texts(texts, labels)
     named = {r.label: name_of(by_room.get(r.label, [])) for r in regions}
     lap("names")
-    door_count = {}
+    door_count = {}  # ways in and out: doors and entrances, not windows
     for d in doors:
+        if d.type == "window":
+            continue
         for r in d.rooms:
             door_count[r] = door_count.get(r, 0) + 1
     corridor_labels = set()
