@@ -181,7 +181,8 @@ def test_build_map_without_rooms_is_empty():
 
 @pytest.mark.parametrize("raw, clean", [("Sta Room [O", "Sta Room"), ("Treatment 26...8.", "Treatment"),
                                         ("0ffice 1", "Office 1"), ("Bay m2", "Bay"), ("Ward 3", "Ward 3"),
-                                        ("X-Ray", "X-Ray"), ("Bay 12A", "Bay 12A")])
+                                        ("X-Ray", "X-Ray"), ("Bay 12A", "Bay 12A"),
+                                        ("W2ard 1", "Ward 1"), ("Exam_2", "Exam 2")])
 def test_ocr_debris_is_cleaned_from_names(raw, clean):
     from floortopo.graph.semantic import clean_words
 
@@ -206,6 +207,13 @@ def test_misread_figures_do_not_join_a_name():
     name, _, _ = name_of([box("Nurse", 100, 100, 140, 112), box("Station", 96, 115, 144, 127),
                           box("39 55gt", 100, 130, 140, 140)])
     assert name == "Nurse Station"
+
+
+def test_a_number_read_apart_joins_the_name_beside_or_under_it():
+    assert name_of([box("Exam", 100, 100, 140, 112), box("1", 146, 100, 152, 112)])[0] == "Exam 1"
+    assert name_of([box("Bay", 100, 100, 130, 112), box("2", 112, 116, 118, 128)])[0] == "Bay 2"
+    far = name_of([box("Exam", 100, 100, 140, 112), box("1", 300, 200, 306, 212), box("2.4", 100, 300, 120, 312)])
+    assert far[0] == "Exam"
 
 
 def _corridor_with_gap(room_behind: bool):

@@ -61,7 +61,8 @@ def name_of(boxes) -> tuple[str | None, str | None, tuple | None]:
     Name lines are joined top to bottom when they stack (multi-line names); dimension and area
     strings are never names; a room number alone names the room.
     """
-    names = [b for b in boxes if text_role(b.text) == "name"]
+    names = _attach_short_numbers([b for b in boxes if text_role(b.text) == "name"],
+                                  [b for b in boxes if SHORT_NUMBER.match(b.text)])
     numbers = [b for b in boxes if text_role(b.text) == "number"]
     number = numbers[0].text.strip() if numbers else None
     if not names:
@@ -73,7 +74,7 @@ def name_of(boxes) -> tuple[str | None, str | None, tuple | None]:
     lines = [w for w in (clean_words(b.text) for b in block) if w]
     # a stacked line joins the name only if it has a word in it ("Station"), not misread figures ("39 55gt")
     lines = [w for k, w in enumerate(lines) if len(lines) == 1 or sum(c.isalpha() for c in w) >= 3
-             or re.fullmatch(r"[A-Za-z]{1,2}", w)]
+             or re.fullmatch(r"[A-Za-z]{1,2}", w) or SHORT_NUMBER.match(w)]
     text = " ".join(lines)
     if not text:
         return (number, number, numbers[0].centre) if number else (None, None, None)
@@ -82,17 +83,44 @@ def name_of(boxes) -> tuple[str | None, str | None, tuple | None]:
     return text, number, ((min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2)
 
 
+def _attach_short_numbers(names: list, short: list) -> list:
+    """OCR often reads "Exam 1" as two boxes: a 1-2 digit number of the same text height just right
+    of a name line joins that line; one under a name stacks with it (``_main_block`` joins stacked
+    lines). Taller "digits" are furniture read as text."""
+    from ..ocr.base import TextBox
+
+    names = list(names)
+    for s in short:
+        sx0, sy0, sx1, sy1 = s.bounds
+        for k, b in enumerate(names):
+            x0, y0, x1, y1 = b.bounds
+            height = y1 - y0
+            if not 0.6 * height <= sy1 - sy0 <= 1.4 * height:
+                continue
+            if min(y1, sy1) - max(y0, sy0) > 0.5 * height and 0 <= sx0 - x1 <= 2 * height:
+                quad = ((x0, min(y0, sy0)), (sx1, min(y0, sy0)), (sx1, max(y1, sy1)), (x0, max(y1, sy1)))
+                names[k] = TextBox(f"{b.text} {s.text.strip()}", quad, min(b.score, s.score))
+                break
+            if 0 <= sy0 - y1 < height and min(sx1, x1) > max(sx0, x0):
+                names.append(s)
+                break
+    return names
+
+
+SHORT_NUMBER = re.compile(r"^\s*\d{1,2}[A-Za-z]?\s*$")
 _JUNK = re.compile(r"^[^A-Za-z]*$")
 _UNITS = {"m2", "m²", "sqft", "sq", "ft", "ft2", "m"}
 
 
 def clean_words(text: str) -> str:
     """A name line without OCR debris: tokens with no letters go unless short numbers ("Ward 3");
-    a leading zero before letters is an O ("0ffice")."""
+    a leading zero before letters is an O ("0ffice"), a digit inside a word goes ("W2ard"), an
+    underscore is a space ("Exam_2")."""
     words = []
-    for w in text.split():
+    for w in text.replace("_", " ").split():
         if re.fullmatch(r"0[a-z]{2,}", w):
             w = "O" + w[1:]
+        w = re.sub(r"(?<=[A-Za-z])\d(?=[a-z]{2,})", "", w)  # "W2ard": a digit inside a word is debris
         if _JUNK.match(w) and not re.fullmatch(r"\d{1,2}[A-Za-z]?", w):
             continue
         if sum(c.isalpha() for c in w) < 0.5 * len(w) and not re.fullmatch(r"[A-Za-z]?\d{1,3}[A-Za-z]?", w):

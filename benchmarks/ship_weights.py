@@ -1,0 +1,37 @@
+"""Copy a training run's weights into the package (float16, about half the size) for offline use.
+
+    python benchmarks/ship_weights.py runs/cefrn_cpu cefrn
+
+Writes floortopo/weights/NAME/{model.safetensors, config.json, log.csv}; the config keeps the
+run's recipe, data and step so the shipped file says how it was made.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+from pathlib import Path
+
+from floortopo.segment.neural import weights as wio
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("run", help="training run folder (model.safetensors + config.json)")
+    ap.add_argument("name", help="segmenter name, e.g. cefrn")
+    args = ap.parse_args()
+    model, config = wio.load(args.run)
+    if config["model"] != args.name:
+        raise SystemExit(f"{args.run} holds {config['model']!r}, not {args.name!r}")
+    out = wio.SHIPPED / args.name
+    extra = {k: v for k, v in config.items() if k not in ("model", "args", "input_mode")}
+    wio.save(model, out, name=args.name, input_mode=config["input_mode"], extra=extra, half=True)
+    if (Path(args.run) / "log.csv").is_file():
+        shutil.copy(Path(args.run) / "log.csv", out / "log.csv")
+    size = (out / "model.safetensors").stat().st_size / 2**20
+    print(f"shipped {args.name} ({size:.1f} MiB) to {out}: {json.dumps(extra)}")
+
+
+if __name__ == "__main__":
+    main()
