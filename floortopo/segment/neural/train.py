@@ -236,7 +236,7 @@ def _progress(it, enabled: bool):
 
 
 def _validate(model, images, masks, rec: Recipe, device: str = "cpu"):
-    """Wall and door IoU on held-out train plans, predicted whole (native) or at 512 (paper)."""
+    """Wall and door IoU on held-out train plans, predicted whole (native) or at 512 (paper), in float32."""
     import cv2
     import torch
 
@@ -253,9 +253,8 @@ def _validate(model, images, masks, rec: Recipe, device: str = "cpu"):
             H, W = -(-h // 16) * 16, -(-w // 16) * 16
             x = np.full((H, W, 3), 255, np.uint8)
             x[:h, :w] = image
-            x = _to_input(torch.from_numpy(x.astype(np.float32) / 255).permute(2, 0, 1)[None], device, rec)
-            with _autocast(device, rec):
-                logp = model(x)
+            # float32, as the segmenter runs: bfloat16 inference scored walls far lower (0.43 vs 0.93 IoU)
+            logp = model(torch.from_numpy(x.astype(np.float32) / 255).permute(2, 0, 1)[None].to(device))
             cm += confusion(logp[0].argmax(0).cpu().numpy()[:h, :w], mask)
     s = scores(cm)
     return float(s["iou"][1]), float(s["iou"][2])
