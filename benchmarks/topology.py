@@ -113,7 +113,7 @@ def main() -> None:
     args = ap.parse_args()
     weights = dict(w.split("=", 1) for w in args.weights.split(",") if w)
     json_path = RESULTS / "topology.json"
-    raw = json.loads(json_path.read_text()) if json_path.is_file() else {}
+    ran = {}
     for name in args.segmenters.split(","):
         params = {"weights": weights[name]} if name in weights else {}
         pipe = Pipeline.from_config(segmenter=name, ocr=args.ocr, segmenter_params=params)
@@ -126,8 +126,9 @@ def main() -> None:
             if n and (kind != "r3d" or Path(args.r3d).is_dir()):
                 result[kind] = run_set(pipe, kind, n, Path(args.r3d))
                 print(name, kind, "\n" + TopologyScore.from_dict(result[kind]).table(), flush=True)
-        raw[name] = result
-    RESULTS.mkdir(exist_ok=True)
+        ran[name] = result
+    RESULTS.mkdir(exist_ok=True)  # read just before writing, so runs of other segmenters in parallel are kept
+    raw = {**(json.loads(json_path.read_text()) if json_path.is_file() else {}), **ran}
     json_path.write_text(json.dumps(raw, indent=1) + "\n")
     (RESULTS / "topology.md").write_text(render(raw))
 
