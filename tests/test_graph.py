@@ -201,6 +201,9 @@ def test_reread_enlarges_regions_and_maps_boxes_back():
     assert b.bounds == pytest.approx((120, 215, 140, 230))
     kept = merge_texts([b], [box("Lift", 121, 215, 140, 230), box("WC", 300, 300, 320, 310)])
     assert [k.text for k in kept] == ["Lift", "WC"]
+    dim = box("1.67 x 3.35m", 100, 309, 170, 326)  # a name re-read enlarged overlaps the line under it
+    kept = merge_texts([dim], [box("Lift", 122, 300, 145, 316), box("1.67x3.35m", 101, 309, 169, 325)])
+    assert [k.text for k in kept] == ["1.67 x 3.35m", "Lift"]
 
 
 def test_misread_figures_do_not_join_a_name():

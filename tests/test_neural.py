@@ -167,3 +167,25 @@ def test_train_rejects_unknown_precision(tmp_path):
 
     with pytest.raises(ConfigError, match="precision must be fp32 or bf16"):
         train(model_name="cefrn", data="synth:hospital:1", out=tmp_path, precision="fp16", progress=False)
+
+
+@pytest.mark.parametrize("name", ["cefrn", "unetpp"])
+def test_shipped_weights_are_listed_and_load_offline(name):
+    from floortopo.segment import list_segmenters
+
+    listed = {s["name"]: s for s in list_segmenters()}
+    assert listed[name]["weights"], f"no {name} weights under floortopo/weights/"
+    model, config = wio.load(listed[name]["weights"])
+    assert config["model"] == name and config["recipe"] and config["step"] > 0  # says how it was made
+    out = create_segmenter(name, runtime="torch").segment(np.full((40, 50, 3), 255, np.uint8))
+    assert out.shape == (40, 50) and (out == 0).all()  # blank paper is background
+
+
+def test_shipped_cefrn_finds_r3d_walls(data_dir):
+    from floortopo.classes import to_paper_classes
+    from floortopo.datasets import R3D
+    from floortopo.metrics import confusion, scores
+
+    sample = R3D(data_dir / "r3d", split="test")[0]
+    pred = to_paper_classes(create_segmenter("cefrn").segment(sample.image))
+    assert scores(confusion(pred, sample.paper_mask))["iou"][1] > 0.7

@@ -91,8 +91,17 @@ class OcrBackend:
 
 
 def merge_texts(first: list, more: list) -> list:
-    """``first`` plus the boxes of ``more`` that do not overlap one already there."""
-    return first + [b for b in more if not any(_overlap(b.bounds, k.bounds) > 0.3 for k in first)]
+    """``first`` plus the boxes of ``more`` not already there: a box is read again when it covers
+    one of ``first`` almost wholly, or partly with a like text. (A name re-read enlarged often
+    overlaps the dimension line under it; that does not make it a duplicate.)"""
+    import difflib
+
+    def same(b, k):
+        o = _overlap(b.bounds, k.bounds)
+        alike = difflib.SequenceMatcher(None, b.text.lower().replace(" ", ""), k.text.lower().replace(" ", "")).ratio()
+        return o > 0.7 or (o > 0.3 and alike > 0.5)
+
+    return first + [b for b in more if not any(same(b, k) for k in first)]
 
 
 def _tile_origins(w: int, h: int, tile: int, overlap: int):
