@@ -25,14 +25,19 @@ ABLATIONS = [("Model-0", 0, 0, 0, 14.88), ("Model-T", 1, 0, 0, 15.14), ("Model-C
              ("Model-TM", 1, 0, 1, 15.28), ("CEFRN", 1, 1, 1, 4.40)]
 
 
-def step_seconds(model, batch: int, size: int, repeats: int = 1) -> float:
+def step_seconds(model, batch: int, size: int, repeats: int = 1, bf16: bool = False) -> float:
+    """One training step; ``bf16``: bfloat16 autocast with channels-last, as the cpu recipe trains."""
     opt = torch.optim.Adam(model.parameters(), lr=1e-4)
     x = torch.rand(batch, 3, size, size)
     y = torch.randint(0, 3, (batch, size, size))
+    if bf16:
+        model, x = model.to(memory_format=torch.channels_last), x.contiguous(memory_format=torch.channels_last)
     times = []
     for _ in range(repeats + 1):
         t0 = time.perf_counter()
-        loss = supervised_loss(model, model(x), y)
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+            logp = model(x)
+        loss = supervised_loss(model, logp.float(), y)
         opt.zero_grad()
         loss.backward()
         opt.step()
@@ -76,15 +81,17 @@ def main() -> None:
                      f"{100 * (n - paper) / paper:+.1f} % |")
         print(name, f"{n:.2f}", paper)
     lines += ["", "## All networks", "",
-              "| network | params (M) | paper (M) | train s/step cpu recipe (4x256²) | train s/step paper recipe (1x512²) "
-              "| infer 512² torch s | infer 512² onnxruntime s |", "|---|---|---|---|---|---|---|"]
+              "| network | params (M) | paper (M) | train s/step 4x256² fp32 | train s/step 4x256² bf16 (cpu recipe) "
+              "| train s/step 1x512² fp32 (paper recipe) | infer 512² torch s | infer 512² onnxruntime s |",
+              "|---|---|---|---|---|---|---|---|"]
     for name, (_, paper) in MODELS.items():
         model = create_model(name)
         n = count_parameters(model) / 1e6
         if name not in args.time.split(","):
-            cells = ["-"] * 4
+            cells = ["-"] * 5
         else:
-            cells = [f"{step_seconds(model, 4, 256):.1f}", f"{step_seconds(model, 1, 512):.1f}",
+            cells = [f"{step_seconds(model, 4, 256):.1f}", f"{step_seconds(create_model(name), 4, 256, bf16=True):.1f}",
+                     f"{step_seconds(model, 1, 512):.1f}",
                      *[f"{v:.2f}" for v in infer_seconds(create_model(name))]]
         lines.append(f"| {name} | {n:.2f} | {paper:.2f} | " + " | ".join(cells) + " |")
         print(lines[-1])
