@@ -11,13 +11,14 @@ from __future__ import annotations
 
 import argparse
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import torch
 
 from floortopo.segment.neural import MODELS, count_parameters, create_model
-from floortopo.segment.neural.losses import supervised_loss
+from floortopo.segment.neural.train import RECIPES, prepare_model, train_step
 
 RESULTS = Path(__file__).parent / "results"
 ABLATIONS = [("Model-0", 0, 0, 0, 14.88), ("Model-T", 1, 0, 0, 15.14), ("Model-C", 0, 1, 0, 4.00),
@@ -26,21 +27,16 @@ ABLATIONS = [("Model-0", 0, 0, 0, 14.88), ("Model-T", 1, 0, 0, 15.14), ("Model-C
 
 
 def step_seconds(model, batch: int, size: int, repeats: int = 1, bf16: bool = False) -> float:
-    """One training step; ``bf16``: bfloat16 autocast with channels-last, as the cpu recipe trains."""
+    """One training step as ``train`` runs it; ``bf16``: the cpu recipe's bfloat16 autocast + channels-last."""
+    rec = replace(RECIPES["cpu"], precision="bf16" if bf16 else "fp32")
+    model = prepare_model(model, "cpu", rec)
     opt = torch.optim.Adam(model.parameters(), lr=1e-4)
     x = torch.rand(batch, 3, size, size)
     y = torch.randint(0, 3, (batch, size, size))
-    if bf16:
-        model, x = model.to(memory_format=torch.channels_last), x.contiguous(memory_format=torch.channels_last)
     times = []
     for _ in range(repeats + 1):
         t0 = time.perf_counter()
-        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
-            logp = model(x)
-        loss = supervised_loss(model, logp.float(), y)
-        opt.zero_grad()
-        loss.backward()
-        opt.step()
+        train_step(model, opt, x, y, rec)
         times.append(time.perf_counter() - t0)
     return float(np.median(times[1:]))
 

@@ -121,7 +121,7 @@ def clean_words(text: str) -> str:
         if re.fullmatch(r"0[a-z]{2,}", w):
             w = "O" + w[1:]
         w = re.sub(r"(?<=[A-Za-z])\d(?=[a-z]{2,})", "", w)  # "W2ard": a digit inside a word is debris
-        if _JUNK.match(w) and not re.fullmatch(r"\d{1,2}[A-Za-z]?", w):
+        if _JUNK.match(w) and not SHORT_NUMBER.match(w):
             continue
         if sum(c.isalpha() for c in w) < 0.5 * len(w) and not re.fullmatch(r"[A-Za-z]?\d{1,3}[A-Za-z]?", w):
             continue  # "26...8."

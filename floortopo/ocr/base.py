@@ -98,8 +98,10 @@ def merge_texts(first: list, more: list) -> list:
 
     def same(b, k):
         o = _overlap(b.bounds, k.bounds)
-        alike = difflib.SequenceMatcher(None, b.text.lower().replace(" ", ""), k.text.lower().replace(" ", "")).ratio()
-        return o > 0.7 or (o > 0.3 and alike > 0.5)
+        if o <= 0.3 or o > 0.7:
+            return o > 0.7
+        norm = lambda t: t.lower().replace(" ", "")  # noqa: E731
+        return difflib.SequenceMatcher(None, norm(b.text), norm(k.text)).ratio() > 0.5
 
     return first + [b for b in more if not any(same(b, k) for k in first)]
 

@@ -126,7 +126,6 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
 
     from . import create_model
     from . import weights as wio
-    from .losses import supervised_loss
 
     if recipe not in RECIPES:
         raise ConfigError(f"recipe must be one of {sorted(RECIPES)}, got {recipe!r}")
@@ -144,12 +143,12 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
     images, masks, rooms = load_training_data(data, seed=seed)
     n_val = max(1, len(images) // 10)
     train_idx, val_idx = list(range(len(images) - n_val)), list(range(len(images) - n_val, len(images)))
-    model = _prepare(create_model(model_name, **(model_args or {})), device, rec)
+    model = prepare_model(create_model(model_name, **(model_args or {})), device, rec)
     opt = torch.optim.Adam(model.parameters(), lr=rec.lr)
     start = 0
     if resume and (out / "state.json").is_file():
         model, _ = wio.load(out)
-        model = _prepare(model, device, rec)
+        model = prepare_model(model, device, rec)
         opt = torch.optim.Adam(model.parameters(), lr=rec.lr)
         if (out / "optimizer.pt").is_file():  # absent after a GPU run returned its weights only
             opt.load_state_dict(torch.load(out / "optimizer.pt", weights_only=True))
@@ -174,16 +173,11 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
                      for i in rng.choice(train_idx, size=rec.batch)]
             x = torch.from_numpy(np.stack([b[0] for b in batch]).astype(np.float32) / 255).permute(0, 3, 1, 2)
             y = torch.from_numpy(np.stack([b[1] for b in batch]).astype(np.int64))
-            x, y = _to_input(x, device, rec), y.to(device)
+            x, y = x.to(device), y.to(device)
             room_y = None
             if all(b[2] is not None for b in batch):
                 room_y = torch.from_numpy(np.stack([b[2] for b in batch]).astype(np.int64)).to(device)
-            with _autocast(device, rec):
-                logp = model(x)
-            loss = supervised_loss(model, logp.float(), y, kind=rec.loss, room_target=room_y)
-            opt.zero_grad()
-            loss.backward()
-            opt.step()
+            loss = train_step(model, opt, x, y, rec, room_target=room_y)
             val = ("", "")
             out_of_time = max_minutes is not None and time.perf_counter() - t0 > 60 * max_minutes
             last = step + 1 == rec.steps or out_of_time
@@ -205,24 +199,30 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
     return out
 
 
-def _prepare(model, device: str, rec: Recipe):
+def prepare_model(model, device: str, rec: Recipe):
+    """The model on ``device``, channels-last where the recipe trains in bfloat16."""
     import torch
 
     model = model.to(device)
     return model.to(memory_format=torch.channels_last) if rec.precision == "bf16" else model
 
 
-def _to_input(x, device: str, rec: Recipe):
+def train_step(model, opt, x, y, rec: Recipe, *, room_target=None):
+    """One optimiser step as ``rec`` trains (precision, loss, deep supervision); returns the loss."""
     import torch
 
-    x = x.to(device)
-    return x.contiguous(memory_format=torch.channels_last) if rec.precision == "bf16" else x
+    from .losses import supervised_loss
 
-
-def _autocast(device: str, rec: Recipe):
-    import torch
-
-    return torch.autocast(device_type=device.split(":")[0], dtype=torch.bfloat16, enabled=rec.precision == "bf16")
+    bf16 = rec.precision == "bf16"
+    if bf16:
+        x = x.contiguous(memory_format=torch.channels_last)
+    with torch.autocast(device_type=x.device.type, dtype=torch.bfloat16, enabled=bf16):
+        logp = model(x)
+    loss = supervised_loss(model, logp.float(), y, kind=rec.loss, room_target=room_target)
+    opt.zero_grad()
+    loss.backward()
+    opt.step()
+    return loss
 
 
 def _progress(it, enabled: bool):
