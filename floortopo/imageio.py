@@ -117,6 +117,27 @@ def _composite_on_white(rgba: np.ndarray) -> np.ndarray:
     return rgb.round().astype(np.uint8)
 
 
+def level_paper(rgb: np.ndarray, *, min_share: float = 0.2, darkest: int = 48) -> np.ndarray:
+    """``rgb`` brightened so that its paper is white: the paper is the darkest grey level (at least
+    ``darkest``) that covers ``min_share`` of the plan, so a plan drawn on grey paper (some of R3D) looks
+    like the white-paper plans a network was trained on; plans on near-white paper (240+) come back
+    unchanged."""
+    import cv2
+
+    if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+        raise InvalidImageError(f"level_paper expects an (H, W, 3) uint8 RGB array, got {rgb.dtype} {rgb.shape}")
+    lum = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+    hist = np.bincount(lum.ravel(), minlength=256).astype(np.float64)
+    share = np.convolve(hist, np.ones(5), mode="same") / lum.size  # a level and its neighbours
+    levels = np.nonzero(share[darkest:] >= min_share)[0] + darkest
+    if not len(levels) or levels[0] >= 240:  # white enough already
+        return rgb
+    lo = max(darkest, levels[0] - 2)
+    paper = lo + int(np.argmax(hist[lo:levels[0] + 3]))  # the peak level in that window
+    gain = 255.0 / paper
+    return np.clip(rgb.astype(np.float32) * gain, 0, 255).astype(np.uint8)
+
+
 def write_atomic(path, data: bytes) -> None:
     """Write ``data`` to ``path`` through a temporary file, so a failure leaves no partial file."""
     path = Path(path)

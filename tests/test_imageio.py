@@ -61,3 +61,19 @@ def test_save_png_round_trip(tmp_path):
     save_png(tmp_path / "a.png", arr)
     assert (load_image(tmp_path / "a.png") == arr).all()
     assert [p.name for p in tmp_path.iterdir()] == ["a.png"]
+
+
+def test_level_paper_whitens_grey_paper_and_keeps_white_plans():
+    from floortopo.imageio import level_paper
+    from floortopo.synth import generate_plan
+
+    plan = generate_plan("residential", seed=3).image
+    assert level_paper(plan) is plan  # white paper: unchanged
+    grey = (plan.astype(np.float32) * 0.3).astype(np.uint8)  # the same plan on dark grey paper
+    levelled = level_paper(grey)
+    assert np.median(levelled) >= 250
+    ink = plan.mean(2) < 60
+    assert levelled[ink].mean() < 70  # ink stays dark
+    assert np.abs(levelled.astype(int) - plan).mean() < 10  # the plan comes back (its off-white paper now white)
+    with pytest.raises(InvalidImageError, match=r"\(H, W, 3\) uint8"):
+        level_paper(plan[..., 0])

@@ -162,6 +162,42 @@ def test_door_focused_crops_hold_a_door():
         assert 0 <= y <= 300 - 64 and 0 <= x <= 400 - 64
 
 
+def test_scaled_crops_keep_classes_and_size():
+    from dataclasses import replace
+
+    from floortopo.segment.neural.train import RECIPES, _sample
+
+    rng = np.random.default_rng(0)
+    image = np.full((120, 90, 3), 255, np.uint8)
+    mask = np.zeros((120, 90), np.uint8)
+    mask[:, 40:46] = 1
+    mask[50:60, 40:46] = 2
+    image[mask > 0] = 0
+    rec = replace(RECIPES["cpu"], crop=64, scale=(0.5, 2.0), door_focus=0.0)
+    widths = set()
+    for _ in range(20):
+        img, m, _ = _sample(rng, image, mask, None, rec)
+        assert img.shape == (64, 64, 3) and m.shape == (64, 64) and set(np.unique(m)) <= {0, 1, 2}
+        assert ((img.mean(2) < 128) == (m > 0)).mean() > 0.95  # the image and its truth stay aligned
+        widths.add(int((m > 0).sum(axis=1).max()))
+    assert len(widths) > 3  # the wall's width varies with the scale
+
+
+def test_recall_plus_ce_punishes_door_spill_that_recall_alone_ignores():
+    import torch
+
+    from floortopo.segment.neural.losses import LOSSES
+
+    target = torch.zeros(1, 8, 8, dtype=torch.long)
+    target[0, :, 3] = 2  # a door column
+    logits = torch.full((1, 3, 8, 8), -4.0)
+    logits[0, 2] = 4.0  # everything called door: the door is fully recalled, the background is not
+    logits[0, 0, :, :2] = 4.0  # two background columns found
+    logp = torch.log_softmax(logits, 1)
+    recall, both = LOSSES["recall"](logp, target), LOSSES["recall+ce"](logp, target)
+    assert both > recall + LOSSES["ce"](logp, target) - 1e-6
+
+
 def test_train_rejects_unknown_precision(tmp_path):
     from floortopo.segment.neural.train import train
 
@@ -188,4 +224,7 @@ def test_shipped_cefrn_finds_r3d_walls(data_dir):
 
     sample = R3D(data_dir / "r3d", split="test")[0]
     pred = to_paper_classes(create_segmenter("cefrn").segment(sample.image))
+    assert scores(confusion(pred, sample.paper_mask))["iou"][1] > 0.7
+    grey = (sample.image * 0.35).astype(np.uint8)  # the same plan on dark grey paper, as some R3D plans are
+    pred = to_paper_classes(create_segmenter("cefrn").segment(grey))
     assert scores(confusion(pred, sample.paper_mask))["iou"][1] > 0.7

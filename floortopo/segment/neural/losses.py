@@ -35,7 +35,13 @@ def cross_entropy(logp: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
     return F.nll_loss(logp, target)
 
 
-LOSSES = {"recall": recall_loss, "ce": cross_entropy}
+def recall_and_ce(logp: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """Recall loss plus plain cross-entropy: the recall term alone gives a well-found class (the
+    background) almost no weight, so a door grows into the room beside it unpunished."""
+    return recall_loss(logp, target) + cross_entropy(logp, target)
+
+
+LOSSES = {"recall": recall_loss, "ce": cross_entropy, "recall+ce": recall_and_ce}
 
 
 def supervised_loss(model, logp: torch.Tensor, target: torch.Tensor, *, kind: str = "recall",

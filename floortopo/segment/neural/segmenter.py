@@ -58,6 +58,9 @@ class NeuralSegmenter(Segmenter):
     def _segment_all(self, rgbs: list, batch: int) -> list[np.ndarray]:
         import cv2
 
+        from ...imageio import level_paper
+
+        rgbs = [level_paper(rgb) for rgb in rgbs]  # as in training
         if self.runtime not in RUNTIMES:
             raise ConfigError(f"The 'runtime' parameter of {type(self).__name__} must be one of {list(RUNTIMES)}. "
                               f"Got {self.runtime!r} instead.")

@@ -33,18 +33,23 @@ class Recipe:
     loss: str = "recall"
     door_focus: float = 0.0  # share of crops placed around a door pixel
     precision: str = "fp32"  # "fp32" or "bf16" (autocast)
+    scale: tuple[float, float] = (1.0, 1.0)  # each axis resized by a random factor in this range
 
 
 RECIPES = {
     "paper": Recipe("resize512", 512, 1, 1e-4, 1e-4, 40_000),
-    "cpu": Recipe("native", 256, 4, 1e-3, 1e-5, 3_000, door_focus=0.3, precision="bf16"),
+    # scale: R3D plans are 0.6-1.5x their native size per axis under the 512x512 protocol
+    "cpu": Recipe("native", 256, 4, 1e-3, 1e-5, 3_000, loss="recall+ce", door_focus=0.3, precision="bf16",
+                  scale=(0.7, 1.5)),
 }
 
 
 def load_training_data(spec: str, *, seed: int = 0):
     """``r3d:PATH`` (its train split), ``synth:hospital:N`` / ``synth:residential:N`` (generated,
-    seed ``1000 + seed``), comma-separated. Returns (images, masks in the paper's 3 classes, room types)."""
+    seed ``1000 + seed``), comma-separated. Returns (images with their paper levelled to white, as the
+    segmenter sees them, masks in the paper's 3 classes, room types)."""
     from ...datasets import R3D
+    from ...imageio import level_paper
     from ...synth import generate_plan
 
     images, masks, rooms = [], [], []
@@ -52,14 +57,14 @@ def load_training_data(spec: str, *, seed: int = 0):
         kind, _, rest = part.partition(":")
         if kind == "r3d":
             for s in R3D(rest, split="train"):
-                images.append(s.image)
+                images.append(level_paper(s.image))
                 masks.append(to_paper_classes(s.mask))
                 rooms.append(s.room_types)
         elif kind == "synth":
             style, _, n = rest.partition(":")
             for i in range(int(n or 20)):
                 plan = generate_plan(style, seed=1000 + seed, index=i)
-                images.append(plan.image)
+                images.append(level_paper(plan.image))
                 masks.append(to_paper_classes(plan.mask))
                 rooms.append(None)
         else:
@@ -76,6 +81,11 @@ def _sample(rng, image, mask, rooms, recipe: Recipe):
         image = cv2.resize(image, (512, 512), interpolation=cv2.INTER_AREA)
         mask = cv2.resize(mask, (512, 512), interpolation=cv2.INTER_NEAREST)
         rooms = None if rooms is None else cv2.resize(rooms, (512, 512), interpolation=cv2.INTER_NEAREST)
+    if recipe.scale != (1.0, 1.0):
+        fx, fy = rng.uniform(*recipe.scale, size=2)
+        image = cv2.resize(image, None, fx=fx, fy=fy, interpolation=cv2.INTER_AREA if fx * fy < 1 else cv2.INTER_LINEAR)
+        mask = cv2.resize(mask, None, fx=fx, fy=fy, interpolation=cv2.INTER_NEAREST)
+        rooms = None if rooms is None else cv2.resize(rooms, None, fx=fx, fy=fy, interpolation=cv2.INTER_NEAREST)
     s = recipe.crop
     h, w = mask.shape
     if h < s or w < s:  # pad with paper
@@ -184,7 +194,7 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
             if (step + 1) % val_every == 0 or last:
                 val = _validate(model, [images[i] for i in val_idx], [masks[i] for i in val_idx], rec, device)
                 wio.save(model, out, name=model_name, input_mode=rec.input_mode,
-                         extra={"recipe": recipe, "data": data, "step": step + 1})
+                         extra={"recipe": recipe, "recipe_args": asdict(rec), "data": data, "step": step + 1})
                 torch.save(opt.state_dict(), out / "optimizer.pt")
                 (out / "state.json").write_text(json.dumps({"step": step + 1}))
                 log(f"step {step + 1}: loss {loss.item():.4f}, val wall IoU {val[0]:.3f}, door IoU {val[1]:.3f}")
