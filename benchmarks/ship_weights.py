@@ -1,9 +1,10 @@
 """Copy a training run's weights into the package (float16, about half the size) for offline use.
 
-    python benchmarks/ship_weights.py runs/cefrn_cpu cefrn
+    python benchmarks/ship_weights.py runs/cefrn_cpu cefrn --calibrate r3d:../shared/data/r3d
 
 Writes floortopo/weights/NAME/{model.safetensors, config.json, log.csv}; the config keeps the
-run's recipe, data and step so the shipped file says how it was made.
+run's recipe, data and step so the shipped file says how it was made. ``--calibrate DATA`` then sets
+the per-class decision biases on the validation slice of DATA's train split (``calibrate_bias``).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("run", help="training run folder (model.safetensors + config.json)")
     ap.add_argument("name", help="segmenter name, e.g. cefrn")
+    ap.add_argument("--calibrate", metavar="DATA", help="training data spec whose validation slice sets class_bias")
     args = ap.parse_args()
     model, config = wio.load(args.run)
     if config["model"] != args.name:
@@ -29,6 +31,10 @@ def main() -> None:
     wio.save(model, out, name=args.name, input_mode=config["input_mode"], extra=extra, half=True)
     if (Path(args.run) / "log.csv").is_file():
         shutil.copy(Path(args.run) / "log.csv", out / "log.csv")
+    if args.calibrate:
+        from floortopo.segment.neural.train import calibrate_bias
+
+        extra["class_bias"] = calibrate_bias(out, args.calibrate)
     size = (out / "model.safetensors").stat().st_size / 2**20
     print(f"shipped {args.name} ({size:.1f} MiB) to {out}: {json.dumps(extra)}")
 

@@ -198,6 +198,30 @@ def test_recall_plus_ce_punishes_door_spill_that_recall_alone_ignores():
     assert both > recall + LOSSES["ce"](logp, target) - 1e-6
 
 
+def test_calibrated_bias_undoes_a_door_prior(tmp_path, monkeypatch):
+    import json
+
+    from floortopo.segment.neural import train as tr
+    from floortopo.segment.neural.segmenter import NeuralSegmenter
+
+    rng = np.random.default_rng(0)
+    masks = [rng.integers(0, 3, (20, 30)).astype(np.uint8) for _ in range(3)]
+    images = [np.full((20, 30, 3), 255, np.uint8) for _ in masks]
+
+    def door_loving(self, rgbs, batch):  # right class + 3, but door + 4 everywhere: all argmaxes say door
+        logits = [3.0 * np.eye(3)[m].transpose(2, 0, 1) + np.array([0, 0, 4.0])[:, None, None] for m in masks]
+        return [np.exp(z) / np.exp(z).sum(0) for z in logits]
+
+    monkeypatch.setattr(tr, "validation_slice", lambda data: (images, masks))
+    monkeypatch.setattr(NeuralSegmenter, "_predict_all", door_loving)
+    wio.save(create_model("cefrn", base=4, depth=3).eval(), tmp_path, name="cefrn")
+    seg = create_segmenter("cefrn", weights=str(tmp_path))
+    assert (seg.segment(images[0]) == 2).all()
+    bias = tr.calibrate_bias(tmp_path, "r3d:unused")
+    assert bias[2] < -1 and json.loads((tmp_path / "config.json").read_text())["class_bias"] == bias
+    np.testing.assert_array_equal(create_segmenter("cefrn", weights=str(tmp_path)).segment(images[0]), masks[0])
+
+
 def test_train_rejects_unknown_precision(tmp_path):
     from floortopo.segment.neural.train import train
 

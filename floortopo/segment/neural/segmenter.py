@@ -67,14 +67,21 @@ class NeuralSegmenter(Segmenter):
         check_positive(type(self).__name__, tile=self.tile)
         _, config = self._load()
         if config.get("input_mode") != "resize512":
-            return [p.argmax(0).astype(np.uint8) for p in self._predict_all(rgbs, batch)]
+            return [self._decide(p) for p in self._predict_all(rgbs, batch)]
         small = [cv2.resize(rgb, (512, 512), interpolation=cv2.INTER_AREA) for rgb in rgbs]
         out = []
         for rgb, probs in zip(rgbs, self._predict_all(small, batch)):
             h, w = rgb.shape[:2]
-            out.append(np.stack([cv2.resize(p, (w, h), interpolation=cv2.INTER_LINEAR) for p in probs])
-                       .argmax(0).astype(np.uint8))
+            out.append(self._decide(np.stack([cv2.resize(p, (w, h), interpolation=cv2.INTER_LINEAR) for p in probs])))
         return out
+
+    def _decide(self, probs: np.ndarray) -> np.ndarray:
+        """Class map: the most probable class after the weights' calibrated ``class_bias`` (none: 0)."""
+        bias = self._load()[1].get("class_bias")
+        if not bias:
+            return probs.argmax(0).astype(np.uint8)
+        logp = np.log(np.clip(probs, 1e-6, 1.0)) + np.asarray(bias, np.float32)[:, None, None]
+        return logp.argmax(0).astype(np.uint8)
 
     def _tile_size(self) -> int:
         """The tile, capped where the exported ONNX graph has no pooling ahead of position attention:

@@ -2,10 +2,12 @@
 
 Recipes (``RECIPES``):
 - ``paper``: inputs resized to 512x512, batch 1, Adam lr 1e-4 fixed, 40k iterations, recall loss.
-- ``cpu``: random 256-px crops at native scale (three in ten centred near a door, the rare class),
-  batch 4, Adam lr 1e-3 with cosine decay to 1e-5, recall loss, bfloat16 autocast and channels-last
-  (about 3x faster than float32 on a CPU with AMX / AVX-512 BF16) — what 2 CPU cores can do in a session.
-Validation uses the last tenth of the **train** split (never the test split).
+- ``cpu``: random 256-px crops at native scale, each axis rescaled 0.7-1.5x (three in ten crops hold a
+  door, the rare class), batch 4, Adam lr 1e-3 with cosine decay to 1e-5, recall loss + cross-entropy,
+  bfloat16 autocast and channels-last (about 3x faster than float32 on a CPU with AMX / AVX-512 BF16) —
+  what 2 CPU cores can do in a session.
+Validation uses the last tenth of the **train** split (never the test split); so does
+``calibrate_bias``, which sets the per-class decision biases the segmenter applies.
 """
 
 from __future__ import annotations
@@ -268,6 +270,47 @@ def _validate(model, images, masks, rec: Recipe, device: str = "cpu"):
             cm += confusion(logp[0].argmax(0).cpu().numpy()[:h, :w], mask)
     s = scores(cm)
     return float(s["iou"][1]), float(s["iou"][2])
+
+
+def validation_slice(data: str):
+    """(images, masks) that ``train`` holds out of ``data`` for validation: the last tenth."""
+    images, masks, _ = load_training_data(data)
+    n_val = max(1, len(images) // 10)
+    return images[-n_val:], masks[-n_val:]
+
+
+def calibrate_bias(folder, data: str, *, grid=np.arange(-4.0, 4.01, 0.25)) -> list[float]:
+    """Per-class biases added to the log-probabilities before the argmax, chosen on the validation
+    slice of ``data`` (train split) to maximise wall IoU + door IoU, and written into the weights'
+    ``config.json`` as ``class_bias``. A loss that favours recall over-predicts the rare classes;
+    this moves the decision back without retraining. Returns the biases."""
+    from ...metrics import confusion, scores
+    from .. import create_segmenter
+    from . import weights as wio
+
+    _, config = wio.load(folder)
+    images, masks = validation_slice(data)
+    seg = create_segmenter(config["model"], weights=str(folder))
+    logp = [np.log(np.clip(p, 1e-6, 1.0)) for p in seg._predict_all(images, batch=4)]
+    # pixels whose background wins by more than any bias can change are counted once, as background
+    margin = float(grid.max() - grid.min())
+    flat = np.concatenate([lp.reshape(3, -1) for lp in logp], 1)
+    truth = np.concatenate([m.ravel() for m in masks])
+    fixed = flat[0] - flat[1:].max(0) > margin
+    base = confusion(np.zeros(int(fixed.sum()), np.uint8), truth[fixed])
+    flat, truth = flat[:, ~fixed], truth[~fixed]
+
+    def objective(bias):
+        s = scores(base + confusion((flat + np.asarray(bias)[:, None]).argmax(0), truth))
+        return float(s["iou"][1] + s["iou"][2])
+
+    bias = [0.0, 0.0, 0.0]
+    for _ in range(2):  # coordinate search: wall, then door, twice
+        for c in (1, 2):
+            bias[c] = float(max(grid, key=lambda b: objective([*bias[:c], b, *bias[c + 1:]])))
+    config["class_bias"] = bias
+    (Path(folder) / "config.json").write_text(json.dumps(config, indent=1))
+    return bias
 
 
 def plot_log(csv_path, png_path) -> None:
