@@ -80,3 +80,32 @@ def test_plugins_register_by_entry_point(monkeypatch):
     assert "dark" in [s["name"] for s in list_segmenters()]
     seg = create_segmenter("dark", level=100)
     check_segmenter(seg)
+
+
+def _crossing_plan():
+    """Two 32-px corridors crossing in a walled building (8-px walls), a bare door near the
+    crossing's corner and one further along; returns (image, door boxes, crossing mouth boxes)."""
+    img = np.full((400, 400, 3), 255, np.uint8)
+    ink = np.zeros((400, 400), bool)
+    ink[20:28, 20:380] = ink[372:380, 20:380] = ink[20:380, 20:28] = ink[20:380, 372:380] = True
+    for a in (180, 220):
+        ink[a:a + 8, 20:380] = True  # the horizontal corridor's walls
+        ink[20:380, a:a + 8] = True  # the vertical corridor's walls
+    ink[180:228, 188:220] = ink[188:220, 180:228] = False  # the crossing: four open mouths
+    doors = [(slice(180, 188), slice(60, 92)),  # further along the horizontal corridor's top wall
+             (slice(140, 172), slice(180, 188))]  # in the vertical corridor's wall, by the corner
+    for box in doors:
+        ink[box] = False
+    img[ink] = 0
+    mouths = [(slice(180, 188), slice(190, 218)), (slice(220, 228), slice(190, 218)),
+              (slice(190, 218), slice(180, 188)), (slice(190, 218), slice(220, 228))]
+    return img, doors, mouths
+
+
+def test_classical_leaves_a_four_way_crossing_open_and_finds_doors_beside_it():
+    img, doors, mouths = _crossing_plan()
+    out = create_segmenter("classical").segment(img)
+    for box in mouths:
+        assert not (out[box] == 2).any(), f"a crossing's mouth at {box} was closed as a door"
+    for box in doors:
+        assert (out[box] == 2).mean() > 0.8, f"the door at {box} was missed"

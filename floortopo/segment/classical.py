@@ -218,26 +218,35 @@ def window_bands(ink: np.ndarray, thickness: float, *, min_runs: int = 3) -> np.
     return drop_small(out, min_area=2 * thickness * thickness)
 
 
-def _junction(walls: np.ndarray, x: int, y: int, gw: int, gh: int, thickness: float) -> bool:
+def _junction(walls: np.ndarray, x: int, y: int, gw: int, gh: int, thickness: float, *,
+              runs_on: np.ndarray | None = None) -> bool:
     """A gap whose two ends run on, on one side, into walls at least 1.6 gap widths long is the
     mouth of a corridor (a junction), not a door: door leaves are a gap width long at most, and
-    on one end only, or half as long on both. The other side must be indoors (a corridor), else
-    it is an entrance at a corridor's end.
+    on one end only, or half as long on both. The other side must be a corridor too: walls run on
+    there as well, straight away (the gap's line crosses a corridor) or beyond a crossing up to two
+    gap widths wide (a four-way crossing); or a wall closes it within four gap widths (a T), else it
+    is an entrance at a corridor's end.
+
+    ``runs_on`` (default ``walls``) is what the two crossing tests follow: walls and the doors found
+    in them, so a door by a crossing's corner does not end its wall. The T test keeps to walls: with
+    doors counted, a corridor ending in a door to a room looks like a T.
     """
     h = walls.shape[0]
     reach = int(1.6 * gw)
     t = int(np.ceil(thickness)) + 2
     ends = ((max(0, x - t), x), (x + gw, x + gw + t))
+    runs_on = walls if runs_on is None else runs_on
 
-    def channel(sign):
-        rows = slice(max(0, y - reach), y) if sign < 0 else slice(y + gh, min(h, y + gh + reach))
-        return all(s.size and s.any(axis=1).mean() >= 0.7 for s in (walls[rows, a:b] for a, b in ends))
+    def channel(grid, sign, skip=0):
+        y0 = y - skip if sign < 0 else y + gh + skip
+        rows = slice(max(0, y0 - reach), max(0, y0)) if sign < 0 else slice(y0, min(h, y0 + reach))
+        return all(s.size and s.any(axis=1).mean() >= 0.7 for s in (grid[rows, a:b] for a, b in ends))
 
-    up, down = channel(-1), channel(1)
-    if up and down:
-        return True  # a corridor crossing the gap's line: walls run on to both sides
-    return (up and _wall_across(walls, x + gw // 2, y, gh, 1, 4 * gw)) or \
-        (down and _wall_across(walls, x + gw // 2, y, gh, -1, 4 * gw))
+    for sign in (-1, 1):
+        if channel(runs_on, sign) and any(channel(runs_on, -sign, skip) for skip in range(0, 2 * gw + 1)):
+            return True
+    return (channel(walls, -1) and _wall_across(walls, x + gw // 2, y, gh, 1, 4 * gw)) or \
+        (channel(walls, 1) and _wall_across(walls, x + gw // 2, y, gh, -1, 4 * gw))
 
 
 def _wall_across(walls: np.ndarray, col: int, y: int, gh: int, sign: int, reach: float) -> bool:
@@ -271,24 +280,28 @@ def _between_walls(bands: np.ndarray, walls: np.ndarray, thickness: float, *,
 
 def bridge_gaps(walls: np.ndarray, ink: np.ndarray, thickness: float, *, max_gap: float):
     """Door and window bands across gaps between collinear wall ends (horizontal and vertical walls)."""
-    doors = np.zeros(walls.shape, bool)
-    windows = np.zeros(walls.shape, bool)
-    for axis in (1, 0):  # gaps along x (horizontal walls), then along y
-        w = walls if axis == 1 else walls.T
-        k = ink if axis == 1 else ink.T
-        d, win = _bridge_rows(w, k, thickness, max_gap)
-        if axis == 0:
-            d, win = d.T, win.T
-        doors |= d & ~windows
-        windows |= win & ~doors
+    found = {axis: np.zeros(walls.shape, bool) for axis in (1, 0)}
+    for _ in range(2):  # again, once the other axis's doors are known: a corridor wall with a door
+        doors = np.zeros(walls.shape, bool)  # near its corner still runs on past a junction
+        windows = np.zeros(walls.shape, bool)
+        for axis in (1, 0):  # gaps along x (horizontal walls), then along y
+            flip = (lambda a: a) if axis == 1 else np.transpose
+            d, win = _bridge_rows(flip(walls), flip(ink), thickness, max_gap,
+                                  runs_on=flip(walls | found[1 - axis]))
+            d, win = flip(d), flip(win)
+            found[axis] = d
+            doors |= d & ~windows
+            windows |= win & ~doors
     return doors & ~walls, windows & ~walls
 
 
-def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: float):
+def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: float, *,
+                 runs_on: np.ndarray | None = None):
     """Gaps along rows between collinear horizontal wall pieces, as wall-thick bands.
 
     Only horizontal pieces anchor the closing, so a vertical wall or an open door leaf standing
-    beside a gap cannot be bridged to.
+    beside a gap cannot be bridged to. ``runs_on``: walls and the doors already found in them
+    (see ``_junction``).
     """
     import cv2
 
@@ -317,12 +330,13 @@ def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: 
         rows = slice(y, y + gh)
         left = walls[rows, max(0, x - 3):x].any(axis=1).mean() if x >= 1 else 0
         right = walls[rows, x + gw:x + gw + 3].any(axis=1).mean() if x + gw < walls.shape[1] else 0
-        if left < 0.6 or right < 0.6 or _junction(walls, x, y, gw, gh, thickness):
+        if left < 0.5 or right < 0.5 or _junction(walls, x, y, gw, gh, thickness, runs_on=runs_on):
             continue
         region = labels[y:y + gh, x:x + gw] == i
         inner = ink[y:y + gh, x + 2:max(x + 3, x + gw - 2)]
         lines_along = inner.mean(axis=1) if inner.size else np.zeros(1)
-        is_window = (lines_along > 0.7).sum() >= 1 and inner.mean() > 0.12
+        # a window is drawn as lines along the whole gap (sliding door leaves reach half way each)
+        is_window = (lines_along > 0.8).sum() >= 2 and inner.mean() > 0.12
         target = windows if is_window else doors
         target[y:y + gh, x:x + gw] |= region
     return doors, windows
