@@ -65,11 +65,10 @@ class TopologyScore:
 
     def percentages(self) -> dict:
         """TP % per node kind, FP % for intersections, names and adjacency (None where undefined)."""
-        pct = lambda a, b: 100 * a / b if b else None  # noqa: E731
-        out = {k: pct(getattr(self, k).tp, getattr(self, k).truth) for k in ("rooms", "doors", "intersections")}
-        out["intersection_fp"] = pct(self.intersections.fp, self.intersections.truth)
-        out["names"] = pct(self.names_correct, self.names_total)
-        out["adjacency"] = pct(self.adjacency_correct, self.adjacency_total)
+        out = {k: _percent(getattr(self, k).tp, getattr(self, k).truth) for k in ("rooms", "doors", "intersections")}
+        out["intersection_fp"] = _percent(self.intersections.fp, self.intersections.truth)
+        out["names"] = _percent(self.names_correct, self.names_total)
+        out["adjacency"] = _percent(self.adjacency_correct, self.adjacency_total)
         return out
 
     def table(self) -> str:
@@ -84,8 +83,13 @@ class TopologyScore:
         return "\n".join(lines)
 
 
+def _percent(a: int, b: int) -> float | None:
+    return 100 * a / b if b else None
+
+
 def _pct(a: int, b: int) -> str:
-    return f"{100 * a / b:.1f}" if b else "-"
+    p = _percent(a, b)
+    return "-" if p is None else f"{p:.1f}"
 
 
 def score_maps(pred: FloorMap, truth: FloorMap) -> TopologyScore:

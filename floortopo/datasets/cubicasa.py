@@ -120,15 +120,10 @@ def _rasterise(elements, shape):
 
 def _add_openings(fmap, mask, rooms, room_types) -> None:
     """Door and window nodes, with the spaces each touches (found on the rasterised labels)."""
-    from ..graph.doors import find_doors
+    from ..graph.doors import add_door_node, find_doors
 
     outside = (room_types == 0) & (mask == 0)
     for d in find_doors(mask == DOOR, mask == WINDOW, rooms, outside):
         if d.kind == "stray":
             continue
-        nid = f"{d.kind}:{len(fmap.nodes_of(d.kind))}"
-        node = {"id": nid, "kind": d.kind, "x": d.centre[0], "y": d.centre[1], "width": d.width,
-                "rooms": [f"room:{r - 1}" for r in d.rooms]}
-        if d.kind == "opening":
-            node["type"] = d.type
-        fmap.add_node(node)
+        add_door_node(fmap, d, lambda r: f"room:{r - 1}")

@@ -14,7 +14,7 @@ def truth_map_from_labels(sample) -> FloorMap:
     Openings touching one room and the outside are exterior openings (R3D does not tell windows
     from entrances, so they are typed "window"). Intersections are not derivable and are absent.
     """
-    from ..graph.doors import find_doors
+    from ..graph.doors import add_door_node, find_doors
     from ..graph.rooms import describe_region
 
     h, w = sample.mask.shape
@@ -37,11 +37,5 @@ def truth_map_from_labels(sample) -> FloorMap:
     outside = (sample.room_types == 0) & (sample.mask == 0)
     no_windows = np.zeros_like(outside)
     for d in find_doors(sample.mask == DOOR, no_windows, rooms, outside):
-        kind = d.kind
-        nid = f"{kind}:{len(fmap.nodes_of(kind))}"
-        node = {"id": nid, "kind": kind, "x": d.centre[0], "y": d.centre[1], "width": d.width,
-                "rooms": [ids[r] for r in d.rooms]}
-        if kind == "opening":
-            node["type"] = "window"
-        fmap.add_node(node)
+        add_door_node(fmap, d, ids.__getitem__, opening_type="window")
     return fmap

@@ -17,6 +17,19 @@ class DoorRegion:
     pixels: tuple = ()  # (y0, x0, bool crop) of the region, so a stage can fill it in
 
 
+def add_door_node(fmap, door: DoorRegion, room_id, *, opening_type: str | None = None) -> str:
+    """Add ``door`` (not a stray) to ``fmap`` as its next ``door:N`` or ``opening:N`` node;
+    ``room_id`` maps its room labels to node ids, ``opening_type`` overrides an opening's type.
+    Returns the node's id."""
+    nid = f"{door.kind}:{len(fmap.nodes_of(door.kind))}"
+    node = {"id": nid, "kind": door.kind, "x": round(float(door.centre[0]), 2), "y": round(float(door.centre[1]), 2),
+            "width": round(float(door.width), 1), "rooms": [room_id(r) for r in door.rooms]}
+    if door.kind == "opening":
+        node["type"] = opening_type or door.type
+    fmap.add_node(node)
+    return nid
+
+
 def find_doors(door: np.ndarray, window: np.ndarray, rooms: np.ndarray, outside: np.ndarray, *,
                ring: int = 2, min_contact: int = 2) -> list[DoorRegion]:
     """Each opening region's boundary pixels look up the room labels next to it.

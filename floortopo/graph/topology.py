@@ -9,7 +9,7 @@ import numpy as np
 
 from ..mapschema import FloorMap
 from .corridors import is_corridor, merge_corridor_pieces, region_shape
-from .doors import find_doors
+from .doors import add_door_node, find_doors
 from .masks import denoise
 from .rooms import building_footprint, label_rooms
 from .semantic import name_of, room_texts
@@ -139,15 +139,8 @@ def _intersection_nodes(fmap, graphs) -> dict:
 
 
 def _door_nodes(fmap, doors, ids, corridor_labels, graphs, inter_ids) -> None:
-    counts = {"door": 0, "opening": 0}
     for d in doors:
-        nid = f"{d.kind}:{counts[d.kind]}"
-        counts[d.kind] += 1
-        node = {"id": nid, "kind": d.kind, "x": round(d.centre[0], 2), "y": round(d.centre[1], 2),
-                "width": round(d.width, 1), "rooms": [ids[r] for r in d.rooms]}
-        if d.kind == "opening":
-            node["type"] = d.type
-        fmap.add_node(node)
+        nid = add_door_node(fmap, d, ids.__getitem__)
         if d.kind != "door":
             continue
         for r in d.rooms:
