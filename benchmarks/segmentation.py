@@ -11,6 +11,7 @@ Networks without trained weights are skipped with a note. Writes benchmarks/resu
 from __future__ import annotations
 
 import argparse
+import json
 import time
 from pathlib import Path
 
@@ -66,6 +67,12 @@ def row(name: str, protocol: str, s: dict, params: str, ms: str, ms512: dict) ->
             f"{s['mfbeta']:.4f} | {ms} | {at512} |")
 
 
+def made_how(config: dict) -> str:
+    """The recipe, data, step and decision biases a weights folder records."""
+    keys = ("recipe", "recipe_args", "data", "step", "class_bias")
+    return "; ".join(f"{k} {json.dumps(config[k])}" for k in keys if k in config)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--segmenters", default="classical,cefrn,unetpp")
@@ -78,7 +85,7 @@ def main() -> None:
              f"`python benchmarks/segmentation.py --segmenters {args.segmenters}`; 2-core CPU. Classes: "
              "background, wall, door (= R3D openings). 512: plan and truth resized to 512x512 (truth nearest); "
              f"native: full resolution. ms/plan: mean segment() time per plan at native size (default runtime); "
-             "ms @512: one 512x512 plan, torch / onnxruntime. For reference, the {PAPER_CEFRN}.",
+             f"ms @512: one 512x512 plan, torch / onnxruntime. For reference, the {PAPER_CEFRN}.",
              "", "| segmenter | protocol | params (M) | bg IoU | wall IoU | wall Pre | wall Rec | wall Fβ | door IoU | "
              "door Pre | door Rec | door Fβ | mIoU | mFβ | ms/plan | ms @512 |", "|" + "---|" * 16]
     notes = []
@@ -91,11 +98,13 @@ def main() -> None:
             notes.append(f"- `{name}`: skipped — {exc}")
             continue
         n_params = "0" if name == "classical" else f"{sum(p.numel() for p in seg._load()[0].parameters()) / 1e6:.2f}"
+        if name != "classical":
+            notes.append(f"- `{name}` weights: {made_how(seg._load()[1])}")
         ms512 = ms_at_512(name, params, ds[0].image)
         lines.append(row(name, "512", s512, n_params, f"{sec * 1000:.0f}", ms512))
         lines.append(row(name, "native", snat, n_params, f"{sec * 1000:.0f}", ms512))
         print(lines[-2], lines[-1], sep="\n")
-    lines += [""] + notes
+    lines += ["", "Weights (shipped unless --weights named a folder):", ""] + notes
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "segmentation.md").write_text("\n".join(lines) + "\n")
 

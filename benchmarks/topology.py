@@ -83,14 +83,14 @@ def render(raw: dict) -> str:
              f"Synthetic plans: seed {TEST_SEED} (test seed; tuning used seeds 5000 and 6000). Targets for `classical` on the "
              f"hospital set: {TARGETS}. Times: seconds per plan on 2 cores, OCR included (whole-plan OCR from the cache where a run used one; runs that shared the cores with others read slower).", "",
              "## Summary (TP %; intersections also FP %)", "",
-             "| segmenter | set | rooms | doors | intersections | inters. FP | names | adjacency | s/plan |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| segmenter | set | plans | rooms | doors | intersections | inters. FP | names | adjacency | s/plan |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     fmt = lambda v: "-" if v is None else f"{v:.1f}"  # noqa: E731
     for name, sets in raw.items():
         for kind, d in sets.items():
             if kind in SETS:
                 p = TopologyScore.from_dict(d).percentages()
-                lines.append(f"| {name} | {kind} | {fmt(p['rooms'])} | {fmt(p['doors'])} | {fmt(p['intersections'])} | "
+                lines.append(f"| {name} | {kind} | {d['plans']} | {fmt(p['rooms'])} | {fmt(p['doors'])} | {fmt(p['intersections'])} | "
                              f"{fmt(p['intersection_fp'])} | {fmt(p['names'])} | {fmt(p['adjacency'])} | "
                              f"{d['s_per_plan']} |")
     for name, sets in raw.items():
