@@ -69,7 +69,7 @@ def row(name: str, protocol: str, s: dict, params: str, ms: str, ms512: dict) ->
 
 def made_how(config: dict) -> str:
     """The recipe, data, step and decision biases a weights folder records."""
-    keys = ("recipe", "recipe_args", "data", "step", "class_bias")
+    keys = ("recipe", "recipe_args", "data", "step", "class_bias", "history")
     return "; ".join(f"{k} {json.dumps(config[k])}" for k in keys if k in config)
 
 
