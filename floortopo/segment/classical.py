@@ -281,8 +281,10 @@ def _between_walls(bands: np.ndarray, walls: np.ndarray, thickness: float, *,
 def bridge_gaps(walls: np.ndarray, ink: np.ndarray, thickness: float, *, max_gap: float):
     """Door and window bands across gaps between collinear wall ends (horizontal and vertical walls)."""
     found = {axis: np.zeros(walls.shape, bool) for axis in (1, 0)}
-    for _ in range(2):  # again, once the other axis's doors are known: a corridor wall with a door
-        doors = np.zeros(walls.shape, bool)  # near its corner still runs on past a junction
+    # twice: the second pass knows the other axis's doors, so a corridor wall with a door by its
+    # corner still runs on past a junction (see _junction)
+    for _ in range(2):
+        doors = np.zeros(walls.shape, bool)
         windows = np.zeros(walls.shape, bool)
         for axis in (1, 0):  # gaps along x (horizontal walls), then along y
             flip = (lambda a: a) if axis == 1 else np.transpose

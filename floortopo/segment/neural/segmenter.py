@@ -94,8 +94,11 @@ class NeuralSegmenter(Segmenter):
         return min(int(self.tile), side)
 
     def predict_probs(self, rgb: np.ndarray) -> np.ndarray:
-        """(classes, H, W) float32 class probabilities, averaged over overlapping tiles."""
-        return self._predict_all([rgb], batch=1)[0]
+        """(classes, H, W) float32 class probabilities (paper levelled, before ``class_bias``),
+        averaged over overlapping tiles."""
+        from ...imageio import level_paper
+
+        return self._predict_all([level_paper(rgb)], batch=1)[0]
 
     def _predict_all(self, rgbs: list, batch: int) -> list[np.ndarray]:
         """Probabilities for each plan; tiles of one padded shape are stacked ``batch`` at a time."""
