@@ -60,12 +60,12 @@ class NeuralSegmenter(Segmenter):
 
         from ...imageio import level_paper
 
-        rgbs = [level_paper(rgb) for rgb in rgbs]  # as in training
         if self.runtime not in RUNTIMES:
             raise ConfigError(f"The 'runtime' parameter of {type(self).__name__} must be one of {list(RUNTIMES)}. "
                               f"Got {self.runtime!r} instead.")
         check_positive(type(self).__name__, tile=self.tile)
         _, config = self._load()
+        rgbs = [level_paper(rgb) for rgb in rgbs]  # as in training
         if config.get("input_mode") != "resize512":
             return [self._decide(p) for p in self._predict_all(rgbs, batch)]
         small = [cv2.resize(rgb, (512, 512), interpolation=cv2.INTER_AREA) for rgb in rgbs]
@@ -80,8 +80,7 @@ class NeuralSegmenter(Segmenter):
         bias = self._load()[1].get("class_bias")
         if not bias:
             return probs.argmax(0).astype(np.uint8)
-        logp = np.log(np.clip(probs, 1e-6, 1.0)) + np.asarray(bias, np.float32)[:, None, None]
-        return logp.argmax(0).astype(np.uint8)
+        return (log_probs(probs) + np.asarray(bias, np.float32)[:, None, None]).argmax(0).astype(np.uint8)
 
     def _tile_size(self) -> int:
         """The tile, capped where the exported ONNX graph has no pooling ahead of position attention:
@@ -141,6 +140,11 @@ class NeuralSegmenter(Segmenter):
         if self._session is None:
             self._session = onnx_session(self._load()[0])
         return self._session.run(None, {"image": batch})[0]
+
+
+def log_probs(probs: np.ndarray) -> np.ndarray:
+    """Log-probabilities (floored at 1e-6) of averaged tile probabilities, where biases are added."""
+    return np.log(np.clip(probs, 1e-6, 1.0))
 
 
 def _starts(n: int, t: int, step: int) -> list[int]:

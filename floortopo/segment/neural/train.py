@@ -153,8 +153,8 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     images, masks, rooms = load_training_data(data, seed=seed)
-    n_val = max(1, len(images) // 10)
-    train_idx, val_idx = list(range(len(images) - n_val)), list(range(len(images) - n_val, len(images)))
+    n_train = len(images) - _held_out(len(images))
+    train_idx, val_idx = list(range(n_train)), list(range(n_train, len(images)))
     model = prepare_model(create_model(model_name, **(model_args or {})), device, rec)
     opt = torch.optim.Adam(model.parameters(), lr=rec.lr)
     start = 0
@@ -272,10 +272,15 @@ def _validate(model, images, masks, rec: Recipe, device: str = "cpu"):
     return float(s["iou"][1]), float(s["iou"][2])
 
 
+def _held_out(n: int) -> int:
+    """How many of ``n`` training plans (the last ones) are kept for validation: a tenth."""
+    return max(1, n // 10)
+
+
 def validation_slice(data: str):
-    """(images, masks) that ``train`` holds out of ``data`` for validation: the last tenth."""
+    """(images, masks) that ``train`` holds out of ``data`` for validation."""
     images, masks, _ = load_training_data(data)
-    n_val = max(1, len(images) // 10)
+    n_val = _held_out(len(images))
     return images[-n_val:], masks[-n_val:]
 
 
@@ -287,11 +292,12 @@ def calibrate_bias(folder, data: str, *, grid=np.arange(-4.0, 4.01, 0.25)) -> li
     from ...metrics import confusion, scores
     from .. import create_segmenter
     from . import weights as wio
+    from .segmenter import log_probs
 
-    _, config = wio.load(folder)
+    seg = create_segmenter(wio.read_config(folder)["model"], weights=str(folder))
+    _, config = seg._load()  # the one load: validates the folder, gives its config
     images, masks = validation_slice(data)
-    seg = create_segmenter(config["model"], weights=str(folder))
-    logp = [np.log(np.clip(p, 1e-6, 1.0)) for p in seg._predict_all(images, batch=4)]
+    logp = [log_probs(p) for p in seg._predict_all(images, batch=4)]  # images are levelled already
     # pixels whose background wins by more than any bias can change are counted once, as background
     margin = float(grid.max() - grid.min())
     flat = np.concatenate([lp.reshape(3, -1) for lp in logp], 1)

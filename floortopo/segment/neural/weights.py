@@ -38,15 +38,14 @@ def load(folder):
     from . import create_model
 
     folder = Path(folder)
-    cfg_path, weights_path = folder / "config.json", folder / "model.safetensors"
-    for path in (cfg_path, weights_path):
-        if not path.is_file():
-            raise WeightsError(f"weights folder {folder} lacks {path.name}")
+    weights_path = folder / "model.safetensors"
+    config = read_config(folder)
+    if not weights_path.is_file():
+        raise WeightsError(f"weights folder {folder} lacks {weights_path.name}")
     try:
-        config = json.loads(cfg_path.read_text())
         model = create_model(config["model"], **config["args"])
     except (ValueError, KeyError, TypeError) as exc:
-        raise WeightsError(f"{cfg_path}: not a floortopo model config ({exc})") from None
+        raise WeightsError(f"{folder / 'config.json'}: not a floortopo model config ({exc})") from None
     try:
         state = load_file(str(weights_path))
     except (SafetensorError, OSError, ValueError) as exc:
@@ -57,6 +56,20 @@ def load(folder):
         raise WeightsError(f"{weights_path} does not fit {config['model']}: "
                            f"missing {list(missing)[:3]}, unexpected {list(unexpected)[:3]}")
     return model.eval(), config
+
+
+def read_config(folder) -> dict:
+    """A weights folder's ``config.json``; clear errors when it is missing or not a model config."""
+    cfg_path = Path(folder) / "config.json"
+    if not cfg_path.is_file():
+        raise WeightsError(f"weights folder {folder} lacks {cfg_path.name}")
+    try:
+        config = json.loads(cfg_path.read_text())
+    except ValueError as exc:
+        raise WeightsError(f"{cfg_path}: not a floortopo model config ({exc})") from None
+    if not isinstance(config, dict) or "model" not in config:
+        raise WeightsError(f"{cfg_path}: not a floortopo model config (no 'model')")
+    return config
 
 
 def shipped(name: str) -> Path | None:
