@@ -75,6 +75,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-minutes", type=float, help="stop (after a checkpoint) once this much time has passed")
     p.add_argument("--precision", choices=["fp32", "bf16"],
                    help="override the recipe's (cpu: bf16 autocast, paper: fp32)")
+    p.add_argument("--lr", type=float, help="override the recipe's peak learning rate")
+    p.add_argument("--restart", action="store_true",
+                   help="with --resume: start a new cosine cycle at the checkpoint's step, ending at --steps")
     p.set_defaults(func=_train)
 
     p = sub.add_parser("segmenters", help="list the available segmenters")
@@ -163,7 +166,7 @@ def _train(args) -> int:
 
     out = train(model_name=args.model, data=args.data, out=args.out, recipe=args.recipe, steps=args.steps,
                 val_every=args.val_every, seed=args.seed, resume=args.resume, threads=args.threads,
-                max_minutes=args.max_minutes, precision=args.precision)
+                max_minutes=args.max_minutes, precision=args.precision, lr=args.lr, restart=args.restart)
     print(f"checkpoint in {out}")
     return 0
 

@@ -138,6 +138,23 @@ def test_train_checkpoints_and_resumes(tmp_path):
     assert config["step"] == 4 and config["input_mode"] == "native"
 
 
+def test_warm_restart_starts_a_new_cosine_cycle_that_a_later_resume_keeps(tmp_path):
+    from floortopo.segment.neural.train import train
+
+    args = dict(model_name="cefrn", data="synth:hospital:2", out=tmp_path, recipe="cpu", val_every=1,
+                model_args=dict(base=4, depth=2, pam=False), progress=False, log=lambda *_: None)
+    train(steps=2, **args)
+    train(steps=6, resume=True, restart=True, lr=4e-4, max_minutes=0, **args)  # stops after one step
+    train(steps=6, resume=True, **args)
+    lrs = [float(r.split(",")[2]) for r in (tmp_path / "log.csv").read_text().strip().splitlines()[1:]]
+    assert lrs[2] == pytest.approx(4e-4)  # the new cycle begins at its peak at step 3 ...
+    # ... and the resumed run follows it down: cosine from 4e-4 to 1e-5 over steps 3-6
+    expected = [1e-5 + 0.5 * (4e-4 - 1e-5) * (1 + np.cos(np.pi * t / 4)) for t in range(4)]
+    assert lrs[2:] == pytest.approx(expected, rel=1e-2)
+    with pytest.raises(ConfigError, match="more --steps"):
+        train(steps=6, resume=True, **args)
+
+
 def test_segment_many_equals_one_by_one(tmp_path):
     wio.save(create_model("cefrn", base=4, depth=3).eval(), tmp_path, name="cefrn")
     seg = create_segmenter("cefrn", weights=str(tmp_path), runtime="torch", tile=48, overlap=16)

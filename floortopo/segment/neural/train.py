@@ -128,12 +128,16 @@ def _crop_corner(rng, mask, s: int, door_focus: float) -> tuple[int, int]:
 def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | None = None,
           val_every: int = 200, seed: int = 0, resume: bool = False, threads: int | None = None,
           model_args: dict | None = None, progress: bool = True, device: str = "cpu",
-          max_minutes: float | None = None, precision: str | None = None, log=print) -> Path:
+          max_minutes: float | None = None, precision: str | None = None, lr: float | None = None,
+          restart: bool = False, log=print) -> Path:
     """Train ``model_name`` and write checkpoints under ``out`` (``model.safetensors`` +
     ``config.json`` + ``optimizer.pt`` + ``state.json``), a CSV log and a plot. Returns ``out``.
 
     ``max_minutes`` stops early (after a checkpoint) so a run fits a lease; ``--resume`` goes on.
-    ``precision`` ("fp32" / "bf16") overrides the recipe's; weights are kept in float32 either way."""
+    ``precision`` ("fp32" / "bf16") overrides the recipe's; weights are kept in float32 either way.
+    ``lr`` overrides the recipe's peak learning rate. ``restart`` (with ``resume``) begins a new cosine
+    cycle at the resumed step (a warm restart, SGDR-style) that ends at ``steps``; without it a resumed
+    run goes on along the cycle it was on (``state.json`` keeps the cycle's start and peak)."""
     import torch
 
     from . import create_model
@@ -146,6 +150,10 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
         if precision not in ("fp32", "bf16"):
             raise ConfigError(f"precision must be fp32 or bf16, got {precision!r}")
         rec = replace(rec, precision=precision)
+    if lr is not None:
+        if not lr > 0:
+            raise ConfigError(f"lr must be > 0, got {lr!r}")
+        rec = replace(rec, lr=lr)
     if threads:
         torch.set_num_threads(threads)
     torch.manual_seed(seed)
@@ -157,18 +165,26 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
     train_idx, val_idx = list(range(n_train)), list(range(n_train, len(images)))
     model = prepare_model(create_model(model_name, **(model_args or {})), device, rec)
     opt = torch.optim.Adam(model.parameters(), lr=rec.lr)
-    start = 0
+    start = cycle_start = 0
     if resume and (out / "state.json").is_file():
         model, _ = wio.load(out)
         model = prepare_model(model, device, rec)
         opt = torch.optim.Adam(model.parameters(), lr=rec.lr)
         if (out / "optimizer.pt").is_file():  # absent after a GPU run returned its weights only
             opt.load_state_dict(torch.load(out / "optimizer.pt", weights_only=True))
-        start = json.loads((out / "state.json").read_text())["step"]
+        state = json.loads((out / "state.json").read_text())
+        start = state["step"]
+        cycle_start = start if restart else state.get("cycle_start", 0)
+        if lr is None and "lr" in state:
+            rec = replace(rec, lr=state["lr"])
         rng = np.random.default_rng(seed + start)
-        log(f"resumed at step {start}")
-    def sched(step: int) -> float:  # cosine from lr to final_lr (constant when they are equal)
-        return float(rec.final_lr + 0.5 * (rec.lr - rec.final_lr) * (1 + np.cos(np.pi * min(1.0, step / rec.steps))))
+        log(f"resumed at step {start}" + (f", new cosine cycle to step {rec.steps}" if restart else ""))
+    if start >= rec.steps:
+        raise ConfigError(f"the checkpoint is at step {start}; ask for more --steps than that")
+
+    def sched(step: int) -> float:  # cosine from lr to final_lr over the cycle (constant when they are equal)
+        t = min(1.0, (step - cycle_start) / (rec.steps - cycle_start))
+        return float(rec.final_lr + 0.5 * (rec.lr - rec.final_lr) * (1 + np.cos(np.pi * t)))
     log_path = out / "log.csv"
     new_log = not (resume and log_path.is_file())
     with open(log_path, "w" if new_log else "a", newline="") as fh:
@@ -198,7 +214,8 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
                 wio.save(model, out, name=model_name, input_mode=rec.input_mode,
                          extra={"recipe": recipe, "recipe_args": asdict(rec), "data": data, "step": step + 1})
                 torch.save(opt.state_dict(), out / "optimizer.pt")
-                (out / "state.json").write_text(json.dumps({"step": step + 1}))
+                (out / "state.json").write_text(json.dumps({"step": step + 1, "cycle_start": cycle_start,
+                                                            "lr": rec.lr}))
                 log(f"step {step + 1}: loss {loss.item():.4f}, val wall IoU {val[0]:.3f}, door IoU {val[1]:.3f}")
             writer.writerow([step + 1, f"{loss.item():.5f}", f"{sched(step):.2e}", *[f"{v:.4f}" if v != "" else ""
                                                                                   for v in val],
