@@ -167,6 +167,20 @@ def test_segment_many_equals_one_by_one(tmp_path):
         seg.segment_many(plans, batch=0)
 
 
+def test_flips_average_the_mirrored_plans_predictions(tmp_path):
+    wio.save(create_model("cefrn", base=4, depth=3).eval(), tmp_path, name="cefrn")
+    plan = np.random.default_rng(2).integers(0, 255, (48, 64, 3), dtype=np.uint8)  # one unpadded tile
+    plain = create_segmenter("cefrn", weights=str(tmp_path), runtime="torch")
+    mirrored = [(lambda a: a), (lambda a: a[:, ::-1]), (lambda a: a[::-1]), (lambda a: a[::-1, ::-1])]
+    expected = np.mean([f(plain.predict_probs(np.ascontiguousarray(f(plan))).transpose(1, 2, 0))
+                        for f in mirrored], axis=0).transpose(2, 0, 1)
+    four = create_segmenter("cefrn", weights=str(tmp_path), runtime="torch", flips=4)
+    np.testing.assert_allclose(four.predict_probs(plan), expected, atol=1e-5)
+    assert not np.allclose(plain.predict_probs(plan), expected, atol=1e-3)  # the flips do change the answer
+    with pytest.raises(ConfigError, match="'flips'.*Got 3"):
+        create_segmenter("cefrn", weights=str(tmp_path), flips=3).segment(plan)
+
+
 def test_door_focused_crops_hold_a_door():
     from floortopo.segment.neural.train import _crop_corner
 

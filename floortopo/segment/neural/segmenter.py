@@ -8,6 +8,7 @@ from ...errors import ConfigError, WeightsError
 from ..base import Segmenter, check_positive
 
 RUNTIMES = ("auto", "torch", "onnx")
+FLIPS = {1: [()], 2: [(), (3,)], 4: [(), (3,), (2,), (2, 3)]}  # image axes each mirrored copy flips
 
 
 class NeuralSegmenter(Segmenter):
@@ -23,15 +24,20 @@ class NeuralSegmenter(Segmenter):
     tile, overlap : int
         Plans are cut into ``tile``-px tiles overlapping by ``overlap`` px (their probabilities are
         averaged), which also bounds the position attention's memory.
+    flips : {1, 2, 4}
+        Test-time augmentation: each tile also runs mirrored left-right (2) and upside down (4), and
+        the probabilities are averaged; costs that many times the time (gain measured in benchmarks/).
     """
 
     model_name = ""
 
-    def __init__(self, *, weights=None, runtime: str = "auto", tile: int = 512, overlap: int = 64):
+    def __init__(self, *, weights=None, runtime: str = "auto", tile: int = 512, overlap: int = 64,
+                 flips: int = 1):
         self.weights = weights
         self.runtime = runtime
         self.tile = tile
         self.overlap = overlap
+        self.flips = flips
         self._model = self._config = self._session = None
 
     def _load(self):
@@ -60,10 +66,7 @@ class NeuralSegmenter(Segmenter):
 
         from ...imageio import level_paper
 
-        if self.runtime not in RUNTIMES:
-            raise ConfigError(f"The 'runtime' parameter of {type(self).__name__} must be one of {list(RUNTIMES)}. "
-                              f"Got {self.runtime!r} instead.")
-        check_positive(type(self).__name__, tile=self.tile)
+        self._check()
         _, config = self._load()
         rgbs = [level_paper(rgb) for rgb in rgbs]  # as in training
         if config.get("input_mode") != "resize512":
@@ -74,6 +77,15 @@ class NeuralSegmenter(Segmenter):
             h, w = rgb.shape[:2]
             out.append(self._decide(np.stack([cv2.resize(p, (w, h), interpolation=cv2.INTER_LINEAR) for p in probs])))
         return out
+
+    def _check(self) -> None:
+        if self.runtime not in RUNTIMES:
+            raise ConfigError(f"The 'runtime' parameter of {type(self).__name__} must be one of {list(RUNTIMES)}. "
+                              f"Got {self.runtime!r} instead.")
+        check_positive(type(self).__name__, tile=self.tile)
+        if self.flips not in FLIPS:
+            raise ConfigError(f"The 'flips' parameter of {type(self).__name__} must be one of {sorted(FLIPS)}. "
+                              f"Got {self.flips!r} instead.")
 
     def _decide(self, probs: np.ndarray) -> np.ndarray:
         """Class map: the most probable class after the weights' calibrated ``class_bias`` (none: 0)."""
@@ -97,6 +109,7 @@ class NeuralSegmenter(Segmenter):
         averaged over overlapping tiles."""
         from ...imageio import level_paper
 
+        self._check()
         return self._predict_all([level_paper(rgb)], batch=1)[0]
 
     def _predict_all(self, rgbs: list, batch: int) -> list[np.ndarray]:
@@ -127,7 +140,13 @@ class NeuralSegmenter(Segmenter):
         return [a / wt for a, wt in zip(acc, weight)]
 
     def _run(self, batch: np.ndarray) -> np.ndarray:
-        return self._onnx(batch) if self.runtime in ("auto", "onnx") else self._torch(batch)
+        """Log-probabilities for a (N, 3, H, W) batch, averaged over the mirrored copies ``flips`` asks for."""
+        run = self._onnx if self.runtime in ("auto", "onnx") else self._torch
+        if self.flips == 1:
+            return run(batch)
+        probs = sum(np.flip(np.exp(run(np.ascontiguousarray(np.flip(batch, axes)))), axes)
+                    for axes in FLIPS[self.flips])
+        return np.log(probs / self.flips)
 
     def _torch(self, batch: np.ndarray) -> np.ndarray:
         import torch
