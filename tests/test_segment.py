@@ -109,3 +109,34 @@ def test_classical_leaves_a_four_way_crossing_open_and_finds_doors_beside_it():
         assert not (out[box] == 2).any(), f"a crossing's mouth at {box} was closed as a door"
     for box in doors:
         assert (out[box] == 2).mean() > 0.8, f"the door at {box} was missed"
+
+
+def _faint_plan():
+    """Rooms along a corridor drawn with 4-px outline walls (1-px grey edges), blurred and noisy like
+    a faint scan: no pixel of the walls' long runs is as dark as clear ink. Returns (image, wall
+    truth, door boxes)."""
+    import cv2
+
+    wall = np.zeros((360, 480), bool)
+    for y0, y1, x0, x1 in ((20, 24, 20, 460), (336, 340, 20, 460), (20, 340, 20, 24), (20, 340, 456, 460),
+                           (160, 164, 20, 460), (200, 204, 20, 460)):  # outer walls, the corridor's walls
+        wall[y0:y1, x0:x1] = True
+    for x in (120, 220, 320):  # room dividers
+        wall[20:164, x:x + 4] = wall[200:340, x:x + 4] = True
+    doors = [(slice(y, y + 4), slice(x, x + 36)) for x in (50, 150, 250, 350) for y in (160, 200)]
+    for box in doors:
+        wall[box] = False
+    edge = wall & ~cv2.erode(wall.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
+    img = np.full(wall.shape + (3,), 245.0, np.float32)
+    img[edge] = 80
+    img = cv2.GaussianBlur(img, (0, 0), 1.0) + np.random.default_rng(0).normal(0, 3, img.shape)
+    return np.clip(img, 0, 255).round().astype(np.uint8), wall, doors
+
+
+def test_classical_finds_faint_blurred_outline_walls_and_their_doors():
+    img, wall, doors = _faint_plan()
+    out = create_segmenter("classical").segment(img)
+    iou = ((out == 1) & wall).sum() / ((out == 1) | wall).sum()
+    assert iou > 0.85, iou
+    for box in doors:
+        assert (out[box] == 2).mean() > 0.6, f"the door at {box} was missed"

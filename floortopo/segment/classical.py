@@ -102,13 +102,21 @@ def skew_angle(ink: np.ndarray, *, max_angle: float = 3.0, step: float = 0.1) ->
 def ink_mask(rgb: np.ndarray) -> np.ndarray:
     """(H, W) bool: pixels clearly darker than the paper (pale fills are not ink)."""
     import cv2
+    from skimage.filters import apply_hysteresis_threshold
 
     lum = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY).astype(np.float32)
     paper = float(np.percentile(lum, 90))
     dark = paper - lum
     otsu, _ = cv2.threshold(np.clip(dark, 0, 255).astype(np.uint8), 0, 255, cv2.THRESH_BINARY + cv2.THRESH_OTSU)
     level = float(np.clip(otsu, 72, 160))
-    return dark > level
+    strong = dark > level
+    # a blurred thin outline wall fades to a band just paler than the level: paler pixels count where
+    # they join clear ink, but not as the one-pixel soft rim of clear ink (lines, text, furniture
+    # grow no thicker); the weak level stays above the palest room fills
+    weak = apply_hysteresis_threshold(dark, max(56.0, level - 16), level) & ~strong
+    rim = cv2.dilate(strong.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool) & ~strong
+    beyond = weak & ~rim
+    return strong | (weak & cv2.dilate(beyond.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool))
 
 
 def measure_wall_thickness(ink: np.ndarray) -> float:
@@ -143,7 +151,26 @@ def fill_bands(ink: np.ndarray, max_width: float) -> np.ndarray:
     np.maximum.at(peak, labels.ravel(), dist.ravel())
     narrow = (peak <= max_width / 2) & ~border_labels(labels, n)
     narrow[0] = False
-    return ink | narrow[labels]
+    return ink | narrow[labels] | _between_lines(ink, max_width)
+
+
+def _between_lines(ink: np.ndarray, max_width: float) -> np.ndarray:
+    """Paper between two parallel lines at most ``max_width`` apart that run side by side for a while.
+
+    Faint, anti-aliased outline walls have pixels too pale to be ink, so the paper between their lines
+    leaks into the rooms and is not enclosed; bridging short breaks along each line, then across the
+    pair, finds it all the same. Runs shorter than ``4 * max_width`` (text, symbols) do not count."""
+    import cv2
+
+    ink8 = ink.astype(np.uint8)
+    # odd sizes: an even element shifts a closing by a pixel
+    k, run, mend = int(max_width) | 1, int(max(24, 4 * max_width)) | 1, int(max(24, 4 * max_width)) // 6 | 1
+    out = np.zeros_like(ink8)
+    for across, along, gaps in (((1, k), (run, 1), (mend, 1)), ((k, 1), (1, run), (1, mend))):
+        mended = cv2.morphologyEx(ink8, cv2.MORPH_CLOSE, np.ones(gaps, np.uint8))  # breaks along each line
+        between = cv2.morphologyEx(mended, cv2.MORPH_CLOSE, np.ones(across, np.uint8)) & ~mended & 1
+        out |= cv2.morphologyEx(between, cv2.MORPH_OPEN, np.ones(along, np.uint8))
+    return out.astype(bool)
 
 
 def wall_mask(ink: np.ndarray, thickness: float, *, min_length: float = 40.0) -> np.ndarray:
