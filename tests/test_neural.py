@@ -151,8 +151,10 @@ def test_warm_restart_starts_a_new_cosine_cycle_that_a_later_resume_keeps(tmp_pa
     # ... and the resumed run follows it down: cosine from 4e-4 to 1e-5 over steps 3-6
     expected = [1e-5 + 0.5 * (4e-4 - 1e-5) * (1 + np.cos(np.pi * t / 4)) for t in range(4)]
     assert lrs[2:] == pytest.approx(expected, rel=1e-2)
-    with pytest.raises(ConfigError, match="more --steps"):
+    with pytest.raises(ConfigError, match="more than the checkpoint's 6, got 6"):
         train(steps=6, resume=True, **args)
+    with pytest.raises(ConfigError, match="pass resume"):
+        train(steps=8, restart=True, **args)
 
 
 def test_segment_many_equals_one_by_one(tmp_path):

@@ -150,6 +150,8 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
         if precision not in ("fp32", "bf16"):
             raise ConfigError(f"precision must be fp32 or bf16, got {precision!r}")
         rec = replace(rec, precision=precision)
+    if restart and not resume:
+        raise ConfigError("restart begins a new cycle from a checkpoint: pass resume (--resume) too")
     if lr is not None:
         if not lr > 0:
             raise ConfigError(f"lr must be > 0, got {lr!r}")
@@ -180,7 +182,8 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
         rng = np.random.default_rng(seed + start)
         log(f"resumed at step {start}" + (f", new cosine cycle to step {rec.steps}" if restart else ""))
     if start >= rec.steps:
-        raise ConfigError(f"the checkpoint is at step {start}; ask for more --steps than that")
+        raise ConfigError(f"steps must be more than the checkpoint's {start}, got {rec.steps}" if start
+                          else f"steps must be > 0, got {rec.steps}")
 
     def sched(step: int) -> float:  # cosine from lr to final_lr over the cycle (constant when they are equal)
         t = min(1.0, (step - cycle_start) / (rec.steps - cycle_start))
