@@ -164,7 +164,8 @@ def _between_lines(ink: np.ndarray, max_width: float) -> np.ndarray:
 
     ink8 = ink.astype(np.uint8)
     # odd sizes: an even element shifts a closing by a pixel
-    k, run, mend = int(max_width) | 1, int(max(24, 4 * max_width)) | 1, int(max(24, 4 * max_width)) // 6 | 1
+    run = int(max(24, 4 * max_width)) | 1
+    k, mend = int(max_width) | 1, run // 6 | 1
     out = np.zeros_like(ink8)
     for across, along, gaps in (((1, k), (run, 1), (mend, 1)), ((k, 1), (1, run), (1, mend))):
         mended = cv2.morphologyEx(ink8, cv2.MORPH_CLOSE, np.ones(gaps, np.uint8))  # breaks along each line
