@@ -131,22 +131,20 @@ class NeuralSegmenter(Segmenter):
                 x = np.full((len(chunk), H, W, 3), 255, np.uint8)  # white paper around the tile
                 for j, (k, y0, x0, ch, cw) in enumerate(chunk):
                     x[j, :ch, :cw] = rgbs[k][y0:y0 + ch, x0:x0 + cw]
-                logp = self._run((x.astype(np.float32) / 255.0).transpose(0, 3, 1, 2))
+                probs = self._probs((x.astype(np.float32) / 255.0).transpose(0, 3, 1, 2))
                 for j, (k, y0, x0, ch, cw) in enumerate(chunk):
                     if acc[k] is None:
-                        acc[k] = np.zeros((logp.shape[1], *rgbs[k].shape[:2]), np.float32)
-                    acc[k][:, y0:y0 + ch, x0:x0 + cw] += np.exp(logp[j, :, :ch, :cw])
+                        acc[k] = np.zeros((probs.shape[1], *rgbs[k].shape[:2]), np.float32)
+                    acc[k][:, y0:y0 + ch, x0:x0 + cw] += probs[j, :, :ch, :cw]
                     weight[k][y0:y0 + ch, x0:x0 + cw] += 1
         return [a / wt for a, wt in zip(acc, weight)]
 
-    def _run(self, batch: np.ndarray) -> np.ndarray:
-        """Log-probabilities for a (N, 3, H, W) batch, averaged over the mirrored copies ``flips`` asks for."""
+    def _probs(self, batch: np.ndarray) -> np.ndarray:
+        """Class probabilities for a (N, 3, H, W) batch, averaged over the mirrored copies ``flips`` asks for
+        (the networks output log-probabilities)."""
         run = self._onnx if self.runtime in ("auto", "onnx") else self._torch
-        if self.flips == 1:
-            return run(batch)
-        probs = sum(np.flip(np.exp(run(np.ascontiguousarray(np.flip(batch, axes)))), axes)
-                    for axes in FLIPS[self.flips])
-        return np.log(probs / self.flips)
+        return sum(np.flip(np.exp(run(np.ascontiguousarray(np.flip(batch, axes)))), axes)
+                   for axes in FLIPS[self.flips]) / self.flips
 
     def _torch(self, batch: np.ndarray) -> np.ndarray:
         import torch
