@@ -111,6 +111,34 @@ def test_classical_leaves_a_four_way_crossing_open_and_finds_doors_beside_it():
         assert (out[box] == 2).mean() > 0.8, f"the door at {box} was missed"
 
 
+def _double_door_plan():
+    """A corridor (8-px walls) with two narrow spaces above it of the same 64-px width: a room
+    entered through a double door as wide as the room (leaves and arcs drawn in it), and a side
+    corridor with an open mouth. Returns (image, door box, mouth box)."""
+    import cv2
+
+    img = np.full((300, 420, 3), 255, np.uint8)
+    ink = np.zeros((300, 420), np.uint8)
+    ink[20:28, 20:400] = ink[272:280, 20:400] = ink[20:280, 20:28] = ink[20:280, 392:400] = 1
+    ink[172:180, 20:400] = ink[220:228, 20:400] = 1  # the corridor's walls
+    for x in (142, 214, 292, 364):
+        ink[20:180, x:x + 8] = 1  # the two spaces' side walls
+    door, mouth = (slice(172, 180), slice(150, 214)), (slice(172, 180), slice(300, 364))
+    ink[door] = ink[mouth] = 0
+    ink[140:172, 151:153] = ink[140:172, 211:213] = 1  # the leaves, half the width long
+    cv2.ellipse(ink, (152, 172), (30, 32), 0, 270, 360, 1, 1)
+    cv2.ellipse(ink, (212, 172), (30, 32), 0, 180, 270, 1, 1)
+    img[ink > 0] = 0
+    return img, door, mouth
+
+
+def test_classical_finds_a_double_door_as_wide_as_its_room_and_leaves_a_corridor_mouth_open():
+    img, door, mouth = _double_door_plan()
+    out = create_segmenter("classical").segment(img)
+    assert (out[door] == 2).mean() > 0.8, "the double door was missed"
+    assert not (out[mouth] == 2).any(), "the side corridor's mouth was closed as a door"
+
+
 def _faint_plan():
     """Rooms along a corridor drawn with 4-px outline walls (1-px grey edges), blurred and noisy like
     a faint scan: no pixel of the walls' long runs is as dark as clear ink. Returns (image, wall

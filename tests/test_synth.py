@@ -123,6 +123,21 @@ def test_hospital_variety():
     assert len(walls) >= 3
 
 
+def test_hospital_rooms_are_big_enough_to_see():
+    """A corridor stopping a few pixels short of the outer wall, or a T's stem a few pixels long,
+    once left a row of rooms a few pixels high (truth rooms no drawing shows). Seeds 5000 #9,
+    6000 #52 and 8000 #13 had them."""
+    from floortopo.synth import plan_rng
+    from floortopo.synth.hospital import hospital_layout
+
+    cases = [(5000, 9), (6000, 52), (8000, 13)] + [(11, i) for i in range(60)]
+    for seed, index in cases:
+        layout = hospital_layout(plan_rng("hospital", seed, index, 0))
+        for space in layout.spaces:
+            x0, y0, x1, y1 = space.polygon.bounds
+            assert min(x1 - x0, y1 - y0) >= 30, (seed, index, space.polygon.bounds)
+
+
 def test_same_seed_same_bytes(tmp_path):
     write_plans(tmp_path / "a", style="residential", n=2, seed=3)
     write_plans(tmp_path / "b", style="residential", n=2, seed=3, workers=2)

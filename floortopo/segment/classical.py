@@ -192,7 +192,7 @@ def wall_mask(ink: np.ndarray, thickness: float, *, min_length: float = 40.0) ->
     # in thin-line plans only pieces as wide as the walls count (leaves and arcs are about as thin)
     body = core if thickness < 6 else thick
     walls = lines | _reconstruct(body & cv2.dilate(filled, np.ones((3, 3), np.uint8)), lines)
-    return drop_small(walls.astype(bool), min_area=max(40.0, 6 * thickness * thickness))
+    return drop_small(walls.astype(bool), min_area=max(40.0, 3 * thickness * thickness))
 
 
 def _line_elements(length: int) -> list[np.ndarray]:
@@ -275,6 +275,22 @@ def _junction(walls: np.ndarray, x: int, y: int, gw: int, gh: int, thickness: fl
             return True
     return (channel(walls, -1) and _wall_across(walls, x + gw // 2, y, gh, 1, 4 * gw)) or \
         (channel(walls, 1) and _wall_across(walls, x + gw // 2, y, gh, -1, 4 * gw))
+
+
+def _swing_symbol(walls: np.ndarray, ink: np.ndarray, x: int, y: int, gw: int, gh: int) -> bool:
+    """Whether door leaves and arcs fill the square beside the gap on one side: thin ink under
+    every column of the gap, and in every row of the first half-width (a double door's leaves are
+    half as long). A corridor's mouth that looks like a junction is empty there."""
+    h = walls.shape[0]
+    cols = slice(x + 1, x + gw - 1)
+    for rows in (slice(max(0, y - gw), y), slice(y + gh, min(h, y + gh + gw))):
+        sym = ink[rows, cols] & ~walls[rows, cols]
+        if sym.shape[0] < gw // 2 or sym.shape[1] < 2:
+            continue
+        near = sym[::-1] if rows.stop == y else sym  # rows ordered outward from the gap
+        if sym.any(axis=0).mean() >= 0.8 and near[:max(3, gw // 2)].any(axis=1).mean() >= 0.8:
+            return True
+    return False
 
 
 def _wall_across(walls: np.ndarray, col: int, y: int, gh: int, sign: int, reach: float) -> bool:
@@ -360,7 +376,9 @@ def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: 
         rows = slice(y, y + gh)
         left = walls[rows, max(0, x - 3):x].any(axis=1).mean() if x >= 1 else 0
         right = walls[rows, x + gw:x + gw + 3].any(axis=1).mean() if x + gw < walls.shape[1] else 0
-        if left < 0.5 or right < 0.5 or _junction(walls, x, y, gw, gh, thickness, runs_on=runs_on):
+        if left < 0.5 or right < 0.5:
+            continue
+        if _junction(walls, x, y, gw, gh, thickness, runs_on=runs_on) and not _swing_symbol(walls, ink, x, y, gw, gh):
             continue
         region = labels[y:y + gh, x:x + gw] == i
         inner = ink[y:y + gh, x + 2:max(x + 3, x + gw - 2)]
