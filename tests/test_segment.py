@@ -139,6 +139,33 @@ def test_classical_finds_a_double_door_as_wide_as_its_room_and_leaves_a_corridor
     assert not (out[mouth] == 2).any(), "the side corridor's mouth was closed as a door"
 
 
+def _sliding_door_plan():
+    """Rooms along a corridor with 4-px pink walls; each room's door is a sliding door drawn as two
+    dark 3-px leaves in the line of the wall, offset across it by 3 px, each 55 % of
+    the 36-px opening. Returns (image, door boxes)."""
+    img = np.full((300, 420, 3), 250, np.uint8)
+    wall = np.zeros((300, 420), bool)
+    wall[20:24, 20:400] = wall[276:280, 20:400] = wall[20:280, 20:24] = wall[20:280, 396:400] = True
+    wall[130:134, 20:400] = wall[170:174, 20:400] = True  # the corridor's walls
+    for x in (120, 220, 320):
+        wall[20:134, x:x + 4] = wall[170:280, x:x + 4] = True
+    img[wall] = (200, 110, 140)
+    doors = [(slice(130, 134), slice(x, x + 36)) for x in (50, 150, 250)]
+    for box in doors:
+        img[box] = 250
+        x0 = box[1].start
+        img[129:132, x0:x0 + 20] = img[132:135, x0 + 16:x0 + 36] = 30  # the two leaves, offset across
+    return img, doors
+
+
+def test_classical_finds_sliding_doors_drawn_in_the_line_of_thin_coloured_walls():
+    img, doors = _sliding_door_plan()
+    out = create_segmenter("classical").segment(img)
+    for box in doors:
+        assert (out[box] == 2).mean() > 0.6, f"the sliding door at {box} was missed"
+    assert (out[130:134, 100:120] == 1).all(), "the wall between two doors is not a door"
+
+
 def _faint_plan():
     """Rooms along a corridor drawn with 4-px outline walls (1-px grey edges), blurred and noisy like
     a faint scan: no pixel of the walls' long runs is as dark as clear ink. Returns (image, wall

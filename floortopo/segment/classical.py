@@ -60,7 +60,13 @@ class ClassicalSegmenter(Segmenter):
         windows = _between_walls(three, walls & ~three, thickness) | \
             _between_walls(two, walls & ink & ~two, thickness, max_length=max_gap)
         walls &= ~windows
+        leaves = np.zeros_like(walls)
+        if thickness < 6:  # in thicker walls the leaves are thinner than the wall, and drop out with it
+            rgb_axis = _rotate(rgb, angle, cv2.INTER_LINEAR) if abs(angle) > 0.05 else rgb
+            leaves = inline_leaves(rgb_axis, walls, thickness, max_gap=max_gap)
+            walls &= ~leaves
         doors, gap_windows = bridge_gaps(walls | windows, ink, thickness, max_gap=max_gap)
+        doors |= leaves
         out = np.zeros(rgb.shape[:2], np.uint8)
         out[walls] = WALL
         out[doors] = DOOR
@@ -320,6 +326,39 @@ def _between_walls(bands: np.ndarray, walls: np.ndarray, thickness: float, *,
             ends = walls[max(0, y - reach):y, x:x + bw], walls[y + bh:min(h, y + bh + reach), x:x + bw]
         keep[i] = all(e.size and e.mean() > 0.5 for e in ends)
     return keep[labels]
+
+
+def inline_leaves(rgb: np.ndarray, walls: np.ndarray, thickness: float, *, max_gap: float) -> np.ndarray:
+    """Sliding door leaves drawn in the line of a thin wall but darker (ink on a coloured, grey or
+    pale wall), which the wall mask took for wall: a door-long run of wall pixels far darker than
+    the wall just beyond both its ends. Returns the runs as door bands. Plans whose walls are
+    mostly dark give none (leaves and wall look alike there)."""
+    import cv2
+
+    out = np.zeros(walls.shape, bool)
+    lum = rgb.astype(np.float32).mean(axis=2)
+    if walls.sum() < 100 or np.median(lum[walls]) < 110:
+        return out
+    odd = walls & (lum < np.median(lum[walls]) - 60)
+    t = int(np.ceil(thickness))
+    for axis in (1, 0):
+        o, w, v = (odd, walls, lum) if axis == 1 else (odd.T, walls.T, lum.T)
+        # the two leaves sit a pixel or two apart across the wall: close them into one run
+        run = cv2.morphologyEx(o.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((3, 5), np.uint8))
+        n, labels, stats, _ = cv2.connectedComponentsWithStats(run, connectivity=8)
+        band = out if axis == 1 else out.T  # a view: writing it writes ``out``
+        for i in range(1, n):
+            x, y, gw, gh, _ = stats[i]
+            if gw < 20 or gw > max_gap or gh > 2 * t + 2:
+                continue
+            # the wall runs on in the run's own rows (a leaf standing open beside a wall does not)
+            rows = slice(y, y + gh)
+            inside = v[rows, x:x + gw][labels[rows, x:x + gw] == i].mean()
+            ends = [(w[rows, a:b] & ~o[rows, a:b], v[rows, a:b]) for a, b in ((max(0, x - 8), x), (x + gw, x + gw + 8))]
+            if all(m.shape[1] == 8 and m.any(axis=0).all() and m.any(axis=1).mean() >= 0.6
+                   and vals[m].mean() > inside + 50 for m, vals in ends):
+                band[rows, x:x + gw] |= (w | o)[rows, x:x + gw] | (labels[rows, x:x + gw] == i)
+    return out
 
 
 def bridge_gaps(walls: np.ndarray, ink: np.ndarray, thickness: float, *, max_gap: float):
