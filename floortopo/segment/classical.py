@@ -63,10 +63,14 @@ class ClassicalSegmenter(Segmenter):
         leaves = np.zeros_like(walls)
         if thickness < 6:  # in thicker walls the leaves are thinner than the wall, and drop out with it
             rgb_axis = _rotate(rgb, angle, cv2.INTER_LINEAR) if abs(angle) > 0.05 else rgb
-            leaves = inline_leaves(rgb_axis, walls, thickness, max_gap=max_gap)
+            # two offset leaves also look like a window's lines: they take its band back
+            leaves = inline_leaves(rgb_axis, walls | windows, thickness, max_gap=max_gap)
             walls &= ~leaves
+            leaves |= _touching(windows, leaves)
+            windows &= ~leaves
         doors, gap_windows = bridge_gaps(walls | windows, ink, thickness, max_gap=max_gap)
-        doors |= leaves
+        doors |= leaves | _touching(gap_windows, leaves)
+        gap_windows &= ~doors
         out = np.zeros(rgb.shape[:2], np.uint8)
         out[walls] = WALL
         out[doors] = DOOR
@@ -337,9 +341,9 @@ def inline_leaves(rgb: np.ndarray, walls: np.ndarray, thickness: float, *, max_g
 
     out = np.zeros(walls.shape, bool)
     lum = rgb.astype(np.float32).mean(axis=2)
-    if walls.sum() < 100 or np.median(lum[walls]) < 110:
+    if walls.sum() < 100 or np.median(lum[walls]) < 75:
         return out
-    odd = walls & (lum < np.median(lum[walls]) - 60)
+    odd = walls & (lum < 0.5 * np.median(lum[walls]))
     t = int(np.ceil(thickness))
     for axis in (1, 0):
         o, w, v = (odd, walls, lum) if axis == 1 else (odd.T, walls.T, lum.T)
@@ -356,9 +360,36 @@ def inline_leaves(rgb: np.ndarray, walls: np.ndarray, thickness: float, *, max_g
             inside = v[rows, x:x + gw][labels[rows, x:x + gw] == i].mean()
             ends = [(w[rows, a:b] & ~o[rows, a:b], v[rows, a:b]) for a, b in ((max(0, x - 8), x), (x + gw, x + gw + 8))]
             if all(m.shape[1] == 8 and m.any(axis=0).all() and m.any(axis=1).mean() >= 0.6
-                   and vals[m].mean() > inside + 50 for m, vals in ends):
-                band[rows, x:x + gw] |= (w | o)[rows, x:x + gw] | (labels[rows, x:x + gw] == i)
+                   and vals[m].mean() > inside + 35 for m, vals in ends) and _offset_halves(o[rows, x:x + gw]):
+                # the whole wall's depth there, so no sliver of wall is left to block the way
+                deep = slice(max(0, y - t), y + gh + t)
+                band[deep, x:x + gw] |= w[deep, x:x + gw] | (labels[deep, x:x + gw] == i)
     return out
+
+
+def _touching(mask: np.ndarray, other: np.ndarray) -> np.ndarray:
+    """The connected pieces of ``mask`` that touch ``other``."""
+    import cv2
+
+    n, labels = cv2.connectedComponents(mask.astype(np.uint8), connectivity=8)
+    near = cv2.dilate(other.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
+    hit = np.zeros(n, bool)
+    hit[np.unique(labels[near & mask])] = True
+    hit[0] = False
+    return hit[labels]
+
+
+def _offset_halves(run: np.ndarray) -> bool:
+    """Whether the ink of a run's first and last thirds lies at different depths across the wall:
+    the two leaves of a sliding door do; a window's line through the wall's middle does not."""
+    third = max(1, run.shape[1] // 3)
+    depth = []
+    for part in (run[:, :third], run[:, -third:]):
+        ys = np.nonzero(part)[0]
+        if ys.size == 0:
+            return False
+        depth.append(ys.mean())
+    return abs(depth[0] - depth[1]) >= 1.0
 
 
 def bridge_gaps(walls: np.ndarray, ink: np.ndarray, thickness: float, *, max_gap: float):
