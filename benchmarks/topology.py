@@ -80,7 +80,7 @@ def run_set(pipe: Pipeline, kind: str, n: int, r3d_root: Path) -> dict:
 
 def render(raw: dict) -> str:
     lines = ["# Topology (Table III on our data)", "",
-             f"Synthetic plans: seed {TEST_SEED} (test seed; tuning used seeds 5000, 6000, 8000 and 9100). Targets for `classical` on the "
+             f"Synthetic plans: seed {TEST_SEED} (test seed; tuning used seeds 5000, 6000, 8000, 9100 and 9200). Targets for `classical` on the "
              f"hospital set: {TARGETS}. Times: seconds per plan on 2 cores, OCR included (whole-plan OCR from the cache where a run used one; runs that shared the cores with others read slower).", "",
              "## Summary (TP %; intersections also FP %)", "",
              "| segmenter | set | plans | rooms | doors | intersections | inters. FP | names | adjacency | s/plan |",
