@@ -8,6 +8,7 @@ Steps (each a function below):
 3. ``bridge_gaps``: collinear wall ends facing each other across a gap of door/window size form an
    opening band as thick as the wall; bands whose inside carries thin lines parallel to the wall
    are windows, the rest doors (their swing arcs and leaves were removed with the non-walls).
+   ``inline_leaves`` first takes back sliding doors drawn darker in the line of a thin wall.
 """
 
 from __future__ import annotations
