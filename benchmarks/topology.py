@@ -4,7 +4,7 @@
                                   [--ocr rapidocr] [--ocr-cache DIR] [--weights cefrn=FOLDER,...]
 
 Synthetic hospital (and residential) plans come from test seed 777 (never used for tuning; tuning
-used seeds 5000, 6000 and 8000). R3D test plans (53) are scored on rooms and doors derived from their labels; R3D has
+used TUNING_SEEDS). R3D test plans (53) are scored on rooms and doors derived from their labels; R3D has
 no corridor truth, so predicted corridors are scored as rooms there.
 
 Results are kept per segmenter in benchmarks/results/topology.json (a run replaces only the
@@ -29,6 +29,7 @@ from floortopo.synth import generate_plan
 
 RESULTS = Path(__file__).parent / "results"
 TEST_SEED = 777
+TUNING_SEEDS = (5000, 6000, 8000, 9100, 9200)  # what the classical segmenter was tuned on
 TARGETS = "rooms >= 99 %, doors >= 98 %, intersections >= 95 %, FP <= 2 %, names >= 95 %, adjacency >= 97 %"
 SETS = {"hospital": "synthetic hospital plans", "residential": "synthetic residential plans (no targets set)",
         "r3d": "R3D test (rooms and doors only)"}
@@ -80,7 +81,7 @@ def run_set(pipe: Pipeline, kind: str, n: int, r3d_root: Path) -> dict:
 
 def render(raw: dict) -> str:
     lines = ["# Topology (Table III on our data)", "",
-             f"Synthetic plans: seed {TEST_SEED} (test seed; tuning used seeds 5000, 6000, 8000, 9100 and 9200). Targets for `classical` on the "
+             f"Synthetic plans: seed {TEST_SEED} (test seed; tuning used seeds {', '.join(map(str, TUNING_SEEDS))}). Targets for `classical` on the "
              f"hospital set: {TARGETS}. Times: seconds per plan on 2 cores, OCR included (whole-plan OCR from the cache where a run used one; runs that shared the cores with others read slower).", "",
              "## Summary (TP %; intersections also FP %)", "",
              "| segmenter | set | plans | rooms | doors | intersections | inters. FP | names | adjacency | s/plan |",

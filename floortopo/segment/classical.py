@@ -219,12 +219,16 @@ def _reconstruct(candidates: np.ndarray, seeds: np.ndarray) -> np.ndarray:
     import cv2
 
     n, labels, stats, _ = cv2.connectedComponentsWithStats(candidates.astype(np.uint8), connectivity=8)
-    hit = np.zeros(n, bool)
-    hit[np.unique(labels[seeds.astype(bool) & (labels > 0)])] = True
-    big = stats[:, cv2.CC_STAT_AREA] > 0.002 * candidates.size
-    keep = hit | big
+    keep = _hit(labels, n, seeds) | (stats[:, cv2.CC_STAT_AREA] > 0.002 * candidates.size)
     keep[0] = False
     return keep[labels].astype(np.uint8)
+
+
+def _hit(labels: np.ndarray, n: int, seeds: np.ndarray) -> np.ndarray:
+    """Which of the ``n`` labels (0 never) have a pixel under ``seeds``."""
+    hit = np.zeros(n, bool)
+    hit[np.unique(labels[seeds.astype(bool) & (labels > 0)])] = True
+    return hit
 
 
 def window_bands(ink: np.ndarray, thickness: float, *, min_runs: int = 3) -> np.ndarray:
@@ -342,9 +346,12 @@ def inline_leaves(rgb: np.ndarray, walls: np.ndarray, thickness: float, *, max_g
 
     out = np.zeros(walls.shape, bool)
     lum = rgb.astype(np.float32).mean(axis=2)
-    if walls.sum() < 100 or np.median(lum[walls]) < 75:
+    if walls.sum() < 100:
         return out
-    odd = walls & (lum < 0.5 * np.median(lum[walls]))
+    wall_lum = float(np.median(lum[walls]))
+    if wall_lum < 75:
+        return out
+    odd = walls & (lum < 0.5 * wall_lum)
     t = int(np.ceil(thickness))
     for axis in (1, 0):
         o, w, v = (odd, walls, lum) if axis == 1 else (odd.T, walls.T, lum.T)
@@ -373,11 +380,7 @@ def _touching(mask: np.ndarray, other: np.ndarray) -> np.ndarray:
     import cv2
 
     n, labels = cv2.connectedComponents(mask.astype(np.uint8), connectivity=8)
-    near = cv2.dilate(other.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
-    hit = np.zeros(n, bool)
-    hit[np.unique(labels[near & mask])] = True
-    hit[0] = False
-    return hit[labels]
+    return _hit(labels, n, cv2.dilate(other.astype(np.uint8), np.ones((3, 3), np.uint8)))[labels]
 
 
 def _offset_halves(run: np.ndarray) -> bool:

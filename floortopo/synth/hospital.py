@@ -55,9 +55,10 @@ def _corridor_network(rng, shape, bx0, by0, bx1, by1) -> CorridorNetwork:
         yend = by1 - wv // 2 if down else by0 + wv // 2
         nodes, edges = [(left, yc), (xv, yc), (xv, yend)], [(0, 1, wh), (1, 2, wv)]
     elif shape == "T":
-        yend = by1 - wv // 2 if rng.random() < 0.6 else by1 - int(rng.integers(140, 220))
+        to_wall = by1 - wv // 2
+        yend = to_wall if rng.random() < 0.6 else by1 - int(rng.integers(140, 220))
         if yend - yc < 120:  # a stem stopping short of the main corridor is no stem: run it to the wall
-            yend = by1 - wv // 2
+            yend = to_wall
         nodes = [(left, yc), (xv, yc), (right, yc), (xv, yend)]
         edges = [(0, 1, wh), (1, 2, wh), (1, 3, wv)]
     elif shape == "+":
@@ -78,13 +79,13 @@ def _corridor_network(rng, shape, bx0, by0, bx1, by1) -> CorridorNetwork:
         if abs(xb - xv) > 260 and left + 200 < xb < right - 120:
             up = shape == "T" or rng.random() < 0.5
             wb = w()
-            yend = by0 + wb // 2 if up else by1 - wb // 2
+            yend = to_wall = by0 + wb // 2 if up else by1 - wb // 2
             if rng.random() < 0.4:
                 yend = yc - int(rng.integers(160, 240)) if up else yc + int(rng.integers(160, 240))
                 # a dead end closer to the outer wall than a room is deep would leave a sliver of
                 # rooms a few pixels high between them: run on to the wall instead
-                if (yend - wb // 2 - by0 if up else by1 - yend - wb // 2) < 95:
-                    yend = by0 + wb // 2 if up else by1 - wb // 2
+                if (yend - to_wall if up else to_wall - yend) < 95:
+                    yend = to_wall
             a, b = _split_edge(nodes, edges, xb, yc)
             nodes.append((xb, yend))
             edges.append((a, len(nodes) - 1, wb))
