@@ -59,6 +59,16 @@ def test_classical_handles_skew():
 
 
 
+def test_classical_measures_outline_walls_of_a_skewed_plan_on_the_rotated_image():
+    """A plan drawn 1.3 degrees off straight with 12-px outline walls (two 1-px lines): rotating its
+    ink by nearest pixels breaks the lines, which once made the walls measure 8 px and lose their
+    fill (wall IoU 0.59, door IoU 0.42)."""
+    plan = generate_plan("hospital", seed=9400, index=1)
+    s = scores(confusion(to_paper_classes(create_segmenter("classical").segment(plan.image)),
+                         to_paper_classes(plan.mask)))
+    assert s["iou"][1] > 0.85 and s["iou"][2] > 0.7, s["iou"]
+
+
 def test_plugins_register_by_entry_point(monkeypatch):
     import importlib.metadata as md
 
@@ -139,17 +149,17 @@ def test_classical_finds_a_double_door_as_wide_as_its_room_and_leaves_a_corridor
     assert not (out[mouth] == 2).any(), "the side corridor's mouth was closed as a door"
 
 
-def _sliding_door_plan():
-    """Rooms along a corridor with 4-px pink walls; each room's door is a sliding door drawn as two
-    dark 3-px leaves in the line of the wall, offset across it by 3 px, each 55 % of
-    the 36-px opening. Returns (image, door boxes)."""
+def _sliding_door_plan(colour=(200, 110, 140)):
+    """Rooms along a corridor with 4-px walls of ``colour`` (pink by default); each room's door is a
+    sliding door drawn as two dark 3-px leaves in the line of the wall, offset across it by 3 px,
+    each 55 % of the 36-px opening. Returns (image, door boxes)."""
     img = np.full((300, 420, 3), 250, np.uint8)
     wall = np.zeros((300, 420), bool)
     wall[20:24, 20:400] = wall[276:280, 20:400] = wall[20:280, 20:24] = wall[20:280, 396:400] = True
     wall[130:134, 20:400] = wall[170:174, 20:400] = True  # the corridor's walls
     for x in (120, 220, 320):
         wall[20:134, x:x + 4] = wall[170:280, x:x + 4] = True
-    img[wall] = (200, 110, 140)
+    img[wall] = colour
     doors = [(slice(130, 134), slice(x, x + 36)) for x in (50, 150, 250)]
     for box in doors:
         img[box] = 250
@@ -158,12 +168,41 @@ def _sliding_door_plan():
     return img, doors
 
 
-def test_classical_finds_sliding_doors_drawn_in_the_line_of_thin_coloured_walls():
-    img, doors = _sliding_door_plan()
+@pytest.mark.parametrize("colour", [(200, 110, 140), (30, 30, 30)], ids=["coloured", "drawn-like-the-leaves"])
+def test_classical_finds_sliding_doors_drawn_in_the_line_of_thin_walls(colour):
+    """Leaves darker than a coloured wall stand out by their shade; leaves as dark as the wall only
+    by their shape (two even runs at different depths, thicker where they overlap)."""
+    img, doors = _sliding_door_plan(colour)
     out = create_segmenter("classical").segment(img)
     for box in doors:
         assert (out[box] == 2).mean() > 0.6, f"the sliding door at {box} was missed"
     assert (out[130:134, 100:120] == 1).all(), "the wall between two doors is not a door"
+
+
+def test_classical_finds_sliding_doors_drawn_dark_in_thick_outline_walls():
+    """8-px walls drawn as two grey lines round a light grey fill, sliding doors as two dark 4-px
+    leaves inside the wall's band, which the wall mask keeps as wall (door cover 0 before): the
+    leaves, far darker than the wall, are door."""
+    import cv2
+
+    wall = np.zeros((300, 420), bool)
+    wall[20:28, 20:400] = wall[272:280, 20:400] = wall[20:280, 20:28] = wall[20:280, 392:400] = True
+    wall[126:134, 20:400] = wall[170:178, 20:400] = True
+    for x in (120, 220, 320):
+        wall[20:134, x:x + 8] = wall[170:280, x:x + 8] = True
+    doors = [(slice(126, 134), slice(x, x + 36)) for x in (50, 150, 250)]
+    for box in doors:
+        wall[box] = False
+    img = np.full(wall.shape + (3,), 250, np.uint8)
+    img[wall] = 200
+    img[wall & ~cv2.erode(wall.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)] = 110
+    for box in doors:
+        x0 = box[1].start
+        img[127:131, x0:x0 + 20] = img[129:133, x0 + 16:x0 + 36] = 30
+    out = create_segmenter("classical").segment(img)
+    for box in doors:
+        assert (out[box] == 2).mean() > 0.6, f"the sliding door at {box} was missed"
+    assert (out[126:134, 100:120] == 1).mean() > 0.9, "the wall between two doors is not a door"
 
 
 def _faint_plan():

@@ -8,7 +8,11 @@ Steps (each a function below):
 3. ``bridge_gaps``: collinear wall ends facing each other across a gap of door/window size form an
    opening band as thick as the wall; bands whose inside carries thin lines parallel to the wall
    are windows, the rest doors (their swing arcs and leaves were removed with the non-walls).
-   ``inline_leaves`` first takes back sliding doors drawn darker in the line of a thin wall.
+   First the sliding doors drawn in the line of a wall are taken back from the wall mask:
+   ``inline_leaves`` finds leaves drawn darker than the wall, ``offset_leaves`` (thin walls) leaves
+   drawn like the wall, by their shape.
+
+A plan a little off straight is rotated axis-aligned first (``skew_angle``) and the result rotated back.
 """
 
 from __future__ import annotations
@@ -51,9 +55,14 @@ class ClassicalSegmenter(Segmenter):
         if ink.sum() < 20:
             return np.zeros(rgb.shape[:2], np.uint8)
         angle = skew_angle(ink)
+        rgb_axis, measured = rgb, ink
         if abs(angle) > 0.05:  # work on an axis-aligned plan, so wall gaps can be bridged along rows
             ink = _rotate(ink.astype(np.uint8), angle, cv2.INTER_NEAREST) > 0
-        thickness = self.wall_thickness or measure_wall_thickness(ink)
+            rgb_axis = _rotate(rgb, angle, cv2.INTER_LINEAR, border=cv2.BORDER_REPLICATE)
+            # measure on the rotated image's own ink: one-pixel outline lines rotated by nearest
+            # pixels break up, and the fill between them (the wall's thickness) goes with them
+            measured = ink_mask(rgb_axis)
+        thickness = self.wall_thickness or measure_wall_thickness(measured)
         walls = wall_mask(ink, thickness, min_length=self.min_wall_length)
         max_gap = self.max_gap or max(80.0, 9 * thickness)
         three = window_bands(ink, thickness)
@@ -61,14 +70,16 @@ class ClassicalSegmenter(Segmenter):
         windows = _between_walls(three, walls & ~three, thickness) | \
             _between_walls(two, walls & ink & ~two, thickness, max_length=max_gap)
         walls &= ~windows
+        # sliding doors drawn in the line of the wall, which the wall mask took for wall; two offset
+        # leaves also look like a window's lines, so they take its band back
         leaves = np.zeros_like(walls)
-        if thickness < 6:  # in thicker walls the leaves are thinner than the wall, and drop out with it
-            rgb_axis = _rotate(rgb, angle, cv2.INTER_LINEAR) if abs(angle) > 0.05 else rgb
-            # two offset leaves also look like a window's lines: they take its band back
-            leaves = inline_leaves(rgb_axis, walls | windows, thickness, max_gap=max_gap)
-            walls &= ~leaves
-            leaves |= _touching(windows, leaves)
-            windows &= ~leaves
+        if thickness < 9:  # thicker walls' leaves are far thinner: the wall mask drops them, bridge_gaps finds the gap
+            leaves = inline_leaves(rgb_axis, walls | windows, ink, thickness, max_gap=max_gap)
+        if thickness < 6:  # in thicker walls leaves drawn like the wall are thinner, and drop out with it
+            leaves |= offset_leaves(rgb_axis, walls | windows, ink, thickness, max_gap=max_gap)
+        walls &= ~leaves
+        leaves |= _touching(windows, leaves)
+        windows &= ~leaves
         doors, gap_windows = bridge_gaps(walls | windows, ink, thickness, max_gap=max_gap)
         doors |= leaves | _touching(gap_windows, leaves)
         gap_windows &= ~doors
@@ -81,12 +92,13 @@ class ClassicalSegmenter(Segmenter):
         return out
 
 
-def _rotate(img: np.ndarray, angle: float, flags) -> np.ndarray:
+def _rotate(img: np.ndarray, angle: float, flags, *, border: int = 0) -> np.ndarray:
+    """``img`` rotated about its centre; corners outside it become 0 (or follow ``border``, an OpenCV mode)."""
     import cv2
 
     h, w = img.shape[:2]
     m = cv2.getRotationMatrix2D((w / 2, h / 2), angle, 1.0)
-    return cv2.warpAffine(img, m, (w, h), flags=flags, borderValue=0)
+    return cv2.warpAffine(img, m, (w, h), flags=flags, borderMode=border, borderValue=0)
 
 
 def skew_angle(ink: np.ndarray, *, max_angle: float = 3.0, step: float = 0.1) -> float:
@@ -337,11 +349,12 @@ def _between_walls(bands: np.ndarray, walls: np.ndarray, thickness: float, *,
     return keep[labels]
 
 
-def inline_leaves(rgb: np.ndarray, walls: np.ndarray, thickness: float, *, max_gap: float) -> np.ndarray:
-    """Sliding door leaves drawn in the line of a thin wall but darker (ink on a coloured, grey or
-    pale wall), which the wall mask took for wall: a door-long run of wall pixels far darker than
-    the wall just beyond both its ends. Returns the runs as door bands. Plans whose walls are
-    mostly dark give none (leaves and wall look alike there)."""
+def inline_leaves(rgb: np.ndarray, walls: np.ndarray, ink: np.ndarray, thickness: float, *,
+                  max_gap: float) -> np.ndarray:
+    """Sliding door leaves drawn in the line of a wall but darker (ink on a coloured, grey, pale or
+    outline wall), which the wall mask took for wall: a door-long run of wall (or ink) pixels far
+    darker than the wall just beyond both its ends. Returns the runs as door bands. Plans whose
+    walls are mostly dark give none (leaves and wall look alike there: see ``offset_leaves``)."""
     import cv2
 
     out = np.zeros(walls.shape, bool)
@@ -351,7 +364,8 @@ def inline_leaves(rgb: np.ndarray, walls: np.ndarray, thickness: float, *, max_g
     wall_lum = float(np.median(lum[walls]))
     if wall_lum < 75:
         return out
-    odd = walls & (lum < 0.5 * wall_lum)
+    # leaf ink the wall mask dropped counts too (it is thinner than the wall)
+    odd = (walls | ink) & (lum < 0.5 * wall_lum)
     t = int(np.ceil(thickness))
     for axis in (1, 0):
         o, w, v = (odd, walls, lum) if axis == 1 else (odd.T, walls.T, lum.T)
@@ -365,7 +379,10 @@ def inline_leaves(rgb: np.ndarray, walls: np.ndarray, thickness: float, *, max_g
                 continue
             # the wall runs on in the run's own rows (a leaf standing open beside a wall does not)
             rows = slice(y, y + gh)
-            inside = v[rows, x:x + gw][labels[rows, x:x + gw] == i].mean()
+            mine = labels[rows, x:x + gw] == i
+            if not w[rows, x:x + gw][mine].any():  # the wall mask dropped them: bridge_gaps sees the gap
+                continue
+            inside = v[rows, x:x + gw][mine].mean()
             ends = [(w[rows, a:b] & ~o[rows, a:b], v[rows, a:b]) for a, b in ((max(0, x - 8), x), (x + gw, x + gw + 8))]
             if all(m.shape[1] == 8 and m.any(axis=0).all() and m.any(axis=1).mean() >= 0.6
                    and vals[m].mean() > inside + 35 for m, vals in ends) and _offset_halves(o[rows, x:x + gw]):
@@ -373,6 +390,81 @@ def inline_leaves(rgb: np.ndarray, walls: np.ndarray, thickness: float, *, max_g
                 deep = slice(max(0, y - t), y + gh + t)
                 band[deep, x:x + gw] |= w[deep, x:x + gw] | (labels[deep, x:x + gw] == i)
     return out
+
+
+def offset_leaves(rgb: np.ndarray, walls: np.ndarray, ink: np.ndarray, thickness: float, *,
+                  max_gap: float) -> np.ndarray:
+    """Sliding doors drawn like the wall itself (dark ink in a dark thin wall): two straight leaves
+    in the wall's line, offset across it, overlapping in the middle. Along each wall line the ink's
+    mass and depth (centroid across the line) show them as two even runs at different depths,
+    with a thicker overlap between. Returns their spans as door bands."""
+    import cv2
+
+    lum = rgb.astype(np.float32).mean(axis=2)
+    dark = np.clip(np.percentile(lum, 90) - lum, 0, None) / 255
+    t = int(np.ceil(thickness))
+    reach = int(max_gap)
+    out = np.zeros(walls.shape, bool)
+    for axis in (1, 0):
+        w, d, k = (walls, dark, ink) if axis == 1 else (walls.T, dark.T, ink.T)
+        band = out if axis == 1 else out.T  # a view: writing it writes ``out``
+        lines = cv2.morphologyEx(w.astype(np.uint8), cv2.MORPH_OPEN, np.ones((1, 21), np.uint8))
+        n, _, stats, _ = cv2.connectedComponentsWithStats(lines, connectivity=8)
+        for x, y, gw, gh, _ in stats[1:]:
+            if gh > 2 * t + 2 or gw < 30:
+                continue
+            # the line's own rows, on past its ends (the door may have cut the wall mask there)
+            yc = y + gh // 2
+            rows, cols = slice(max(0, yc - t - 1), yc + t + 2), slice(max(0, x - reach), x + gw + reach)
+            prof = d[rows, cols]
+            mass = prof.sum(axis=0)
+            depth = (prof * np.arange(prof.shape[0])[:, None]).sum(axis=0) / np.maximum(mass, 1e-3)
+            solid = k[rows, cols].any(axis=0)
+            deep = slice(max(0, yc - t), yc + t + 1)
+            for s, e in _leaf_pairs(mass, depth, max_gap):
+                if solid[s:e].all():  # leaves are unbroken ink (a swing door's opening is not)
+                    a, b = cols.start + s, cols.start + e
+                    band[deep, a:b] |= w[deep, a:b]
+    return out
+
+
+def _leaf_pairs(mass: np.ndarray, depth: np.ndarray, max_gap: float, k: int = 6) -> list[tuple[int, int]]:
+    """(start, end) of the stretches of a wall line's profile that are two straight, even leaves of
+    equal mass at different depths, meeting at an overlap thicker than either."""
+    found = []
+    smooth_mass, smooth_depth = _median3(mass), _median3(depth)  # anti-aliasing specks
+    for j in range(3 * k, len(mass) - 3 * k):
+        lo, hi = slice(j - 3 * k, j - k), slice(j + k, j + 3 * k)
+        ma, mb, ca, cb = np.median(mass[lo]), np.median(mass[hi]), np.median(depth[lo]), np.median(depth[hi])
+        excess = mass[j - 1:j + 2].mean() - max(ma, mb)
+        if excess < 0.6 or mass[j] < mass[j - 1] or mass[j] < mass[j + 1] or abs(ca - cb) < 0.7 \
+                or abs(ma - mb) > 0.4:
+            continue
+        half = min(j - _leaf_end(smooth_mass, smooth_depth, j - k, -1, ma, ca),
+                   _leaf_end(smooth_mass, smooth_depth, j + k, 1, mb, cb) - j)
+        if half < 10 or 2 * half > max_gap:
+            continue
+        # leaves are solid lines, even along their length (unlike hatching, or a crossing wall)
+        if max(np.std(mass[j - half + 2:j - k]), np.std(mass[j + k:j + half - 2])) <= 0.2:
+            found.append((excess, j - half, j + half))
+    # a leaf's far end against the wall is thicker too: of overlapping stretches keep the thickest middle
+    out: list[tuple[int, int]] = []
+    for _, s, e in sorted(found, reverse=True):
+        if all(e <= s2 or s >= e2 for s2, e2 in out):
+            out.append((s, e))
+    return out
+
+
+def _leaf_end(mass: np.ndarray, depth: np.ndarray, start: int, step: int, m0: float, c0: float) -> int:
+    """The last position from ``start`` (going ``step``) where the profile is still one straight leaf."""
+    i = start
+    while 0 <= i + step < len(mass) and abs(mass[i + step] - m0) <= 0.3 and abs(depth[i + step] - c0) <= 0.3:
+        i += step
+    return i
+
+
+def _median3(a: np.ndarray) -> np.ndarray:
+    return np.median(np.lib.stride_tricks.sliding_window_view(np.pad(a, 1, mode="edge"), 3), axis=1)
 
 
 def _touching(mask: np.ndarray, other: np.ndarray) -> np.ndarray:
