@@ -432,21 +432,27 @@ def _leaf_pairs(mass: np.ndarray, depth: np.ndarray, max_gap: float, k: int = 6)
     """(start, end) of the stretches of a wall line's profile that are two straight, even leaves of
     equal mass at different depths, meeting at an overlap thicker than either."""
     found = []
+    n = len(mass)
+    if n < 6 * k + 1:
+        return []
     smooth_mass, smooth_depth = _median3(mass), _median3(depth)  # anti-aliasing specks
-    for j in range(3 * k, len(mass) - 3 * k):
-        lo, hi = slice(j - 3 * k, j - k), slice(j + k, j + 3 * k)
-        ma, mb, ca, cb = np.median(mass[lo]), np.median(mass[hi]), np.median(depth[lo]), np.median(depth[hi])
-        excess = mass[j - 1:j + 2].mean() - max(ma, mb)
-        if excess < 0.6 or mass[j] < mass[j - 1] or mass[j] < mass[j + 1] or abs(ca - cb) < 0.7 \
-                or abs(ma - mb) > 0.4:
-            continue
-        half = min(j - _leaf_end(smooth_mass, smooth_depth, j - k, -1, ma, ca),
-                   _leaf_end(smooth_mass, smooth_depth, j + k, 1, mb, cb) - j)
+    # medians of the 2k positions ending k before / starting k after each j, for every j at once
+    win = np.lib.stride_tricks.sliding_window_view
+    med_m, med_c = np.median(win(mass, 2 * k), axis=1), np.median(win(depth, 2 * k), axis=1)
+    js = np.arange(3 * k, n - 3 * k)
+    ma, mb, ca, cb = med_m[js - 3 * k], med_m[js + k], med_c[js - 3 * k], med_c[js + k]
+    mid = np.convolve(mass, np.ones(3) / 3, mode="same")[js]
+    peak = (mass[js] >= mass[js - 1]) & (mass[js] >= mass[js + 1])
+    ok = peak & (mid - np.maximum(ma, mb) >= 0.6) & (np.abs(ca - cb) >= 0.7) & (np.abs(ma - mb) <= 0.4)
+    for i in np.flatnonzero(ok):
+        j = int(js[i])
+        half = min(j - _leaf_end(smooth_mass, smooth_depth, j - k, -1, ma[i], ca[i]),
+                   _leaf_end(smooth_mass, smooth_depth, j + k, 1, mb[i], cb[i]) - j)
         if half < 10 or 2 * half > max_gap:
             continue
         # leaves are solid lines, even along their length (unlike hatching, or a crossing wall)
         if max(np.std(mass[j - half + 2:j - k]), np.std(mass[j + k:j + half - 2])) <= 0.2:
-            found.append((excess, j - half, j + half))
+            found.append((float(mid[i] - max(ma[i], mb[i])), j - half, j + half))
     # a leaf's far end against the wall is thicker too: of overlapping stretches keep the thickest middle
     out: list[tuple[int, int]] = []
     for _, s, e in sorted(found, reverse=True):
