@@ -149,16 +149,23 @@ def test_classical_finds_a_double_door_as_wide_as_its_room_and_leaves_a_corridor
     assert not (out[mouth] == 2).any(), "the side corridor's mouth was closed as a door"
 
 
+def _corridor_rooms(t: int, *, top: int) -> np.ndarray:
+    """A 300x420 wall mask, every wall ``t`` px thick: outer walls, a corridor whose walls start at
+    rows ``top`` and 170, and room dividers every 100 px on both sides of it."""
+    wall = np.zeros((300, 420), bool)
+    wall[20:20 + t, 20:400] = wall[280 - t:280, 20:400] = wall[20:280, 20:20 + t] = wall[20:280, 400 - t:400] = True
+    wall[top:top + t, 20:400] = wall[170:170 + t, 20:400] = True  # the corridor's walls
+    for x in (120, 220, 320):
+        wall[20:top + t, x:x + t] = wall[170:280, x:x + t] = True
+    return wall
+
+
 def _sliding_door_plan(colour=(200, 110, 140)):
     """Rooms along a corridor with 4-px walls of ``colour`` (pink by default); each room's door is a
     sliding door drawn as two dark 3-px leaves in the line of the wall, offset across it by 3 px,
     each 55 % of the 36-px opening. Returns (image, door boxes)."""
     img = np.full((300, 420, 3), 250, np.uint8)
-    wall = np.zeros((300, 420), bool)
-    wall[20:24, 20:400] = wall[276:280, 20:400] = wall[20:280, 20:24] = wall[20:280, 396:400] = True
-    wall[130:134, 20:400] = wall[170:174, 20:400] = True  # the corridor's walls
-    for x in (120, 220, 320):
-        wall[20:134, x:x + 4] = wall[170:280, x:x + 4] = True
+    wall = _corridor_rooms(4, top=130)
     img[wall] = colour
     doors = [(slice(130, 134), slice(x, x + 36)) for x in (50, 150, 250)]
     for box in doors:
@@ -185,11 +192,7 @@ def test_classical_finds_sliding_doors_drawn_dark_in_thick_outline_walls():
     leaves, far darker than the wall, are door."""
     import cv2
 
-    wall = np.zeros((300, 420), bool)
-    wall[20:28, 20:400] = wall[272:280, 20:400] = wall[20:280, 20:28] = wall[20:280, 392:400] = True
-    wall[126:134, 20:400] = wall[170:178, 20:400] = True
-    for x in (120, 220, 320):
-        wall[20:134, x:x + 8] = wall[170:280, x:x + 8] = True
+    wall = _corridor_rooms(8, top=126)
     doors = [(slice(126, 134), slice(x, x + 36)) for x in (50, 150, 250)]
     for box in doors:
         wall[box] = False
