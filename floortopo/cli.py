@@ -78,6 +78,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--lr", type=float, help="override the recipe's peak learning rate")
     p.add_argument("--restart", action="store_true",
                    help="with --resume: start a new cosine cycle at the checkpoint's step, ending at --steps")
+    p.add_argument("--resize512-share", type=float,
+                   help="cpu recipe: share of crops cut from whole plans resized to 512x512 (default 0)")
     p.set_defaults(func=_train)
 
     p = sub.add_parser("segmenters", help="list the available segmenters")
@@ -166,7 +168,8 @@ def _train(args) -> int:
 
     out = train(model_name=args.model, data=args.data, out=args.out, recipe=args.recipe, steps=args.steps,
                 val_every=args.val_every, seed=args.seed, resume=args.resume, threads=args.threads,
-                max_minutes=args.max_minutes, precision=args.precision, lr=args.lr, restart=args.restart)
+                max_minutes=args.max_minutes, precision=args.precision, lr=args.lr, restart=args.restart,
+                resize512_share=args.resize512_share)
     print(f"checkpoint in {out}")
     return 0
 

@@ -216,6 +216,25 @@ def test_scaled_crops_keep_classes_and_size():
     assert len(widths) > 3  # the wall's width varies with the scale
 
 
+def test_resize512_share_cuts_crops_from_the_whole_plan_at_512():
+    from dataclasses import replace
+
+    from floortopo.segment.neural.train import RECIPES, _sample
+
+    image = np.full((1024, 1024, 3), 255, np.uint8)
+    mask = np.zeros((1024, 1024), np.uint8)
+    mask[:, 500:516] = 1  # a 16-px wall: 8 px once the plan is 512x512
+    image[mask > 0] = 0
+    widths = {}
+    for share in (0.0, 0.5, 1.0):
+        rng = np.random.default_rng(0)
+        rec = replace(RECIPES["cpu"], crop=256, scale=(1.0, 1.0), door_focus=0.0, resize512_share=share)
+        crops = [_sample(rng, image, mask, None, rec)[1] for _ in range(40)]
+        # the wall's thickness, whichever way the crop was turned (crops at the wall's edge hold less)
+        widths[share] = {int(min((m > 0).sum(0).max(), (m > 0).sum(1).max())) for m in crops if m.any()}
+    assert max(widths[0.0]) == 16 and max(widths[1.0]) == 8 and {8, 16} <= widths[0.5]
+
+
 def test_recall_plus_ce_punishes_door_spill_that_recall_alone_ignores():
     import torch
 

@@ -5,7 +5,8 @@ Recipes (``RECIPES``):
 - ``cpu``: random 256-px crops at native scale, each axis rescaled 0.7-1.5x (three in ten crops hold a
   door, the rare class), batch 4, Adam lr 1e-3 with cosine decay to 1e-5, recall loss + cross-entropy,
   bfloat16 autocast and channels-last (about 3x faster than float32 on a CPU with AMX / AVX-512 BF16) —
-  what 2 CPU cores can do in a session.
+  what 2 CPU cores can do in a session. ``--resize512-share`` cuts that share of the crops from whole
+  plans resized to 512x512 instead, the scale the paper's test protocol sees.
 Validation uses the last tenth of the **train** split (never the test split); so does
 ``calibrate_bias``, which sets the per-class decision biases the segmenter applies.
 """
@@ -36,6 +37,7 @@ class Recipe:
     door_focus: float = 0.0  # share of crops placed around a door pixel
     precision: str = "fp32"  # "fp32" or "bf16" (autocast)
     scale: tuple[float, float] = (1.0, 1.0)  # each axis resized by a random factor in this range
+    resize512_share: float = 0.0  # share of native-mode crops cut from the whole plan resized to 512x512
 
 
 RECIPES = {
@@ -79,11 +81,13 @@ def load_training_data(spec: str, *, seed: int = 0):
 def _sample(rng, image, mask, rooms, recipe: Recipe):
     import cv2
 
-    if recipe.input_mode == "resize512":
+    # the rng is drawn only when a share is set, so older recipes replay the same crops
+    whole = recipe.input_mode == "resize512" or (recipe.resize512_share > 0 and rng.random() < recipe.resize512_share)
+    if whole:
         image = cv2.resize(image, (512, 512), interpolation=cv2.INTER_AREA)
         mask = cv2.resize(mask, (512, 512), interpolation=cv2.INTER_NEAREST)
         rooms = None if rooms is None else cv2.resize(rooms, (512, 512), interpolation=cv2.INTER_NEAREST)
-    if recipe.scale != (1.0, 1.0):
+    elif recipe.scale != (1.0, 1.0):
         fx, fy = rng.uniform(*recipe.scale, size=2)
         image = cv2.resize(image, None, fx=fx, fy=fy, interpolation=cv2.INTER_AREA if fx * fy < 1 else cv2.INTER_LINEAR)
         mask = cv2.resize(mask, None, fx=fx, fy=fy, interpolation=cv2.INTER_NEAREST)
@@ -129,7 +133,7 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
           val_every: int = 200, seed: int = 0, resume: bool = False, threads: int | None = None,
           model_args: dict | None = None, progress: bool = True, device: str = "cpu",
           max_minutes: float | None = None, precision: str | None = None, lr: float | None = None,
-          restart: bool = False, log=print) -> Path:
+          restart: bool = False, resize512_share: float | None = None, log=print) -> Path:
     """Train ``model_name`` and write checkpoints under ``out`` (``model.safetensors`` +
     ``config.json`` + ``optimizer.pt`` + ``state.json``), a CSV log and a plot. Returns ``out``.
 
@@ -137,7 +141,9 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
     ``precision`` ("fp32" / "bf16") overrides the recipe's; weights are kept in float32 either way.
     ``lr`` overrides the recipe's peak learning rate. ``restart`` (with ``resume``) begins a new cosine
     cycle at the resumed step (a warm restart, SGDR-style) that ends at ``steps``; without it a resumed
-    run goes on along the cycle it was on (``state.json`` keeps the cycle's start and peak)."""
+    run goes on along the cycle it was on (``state.json`` keeps the cycle's start and peak).
+    ``resize512_share`` overrides the share of crops cut from whole plans resized to 512x512 (the
+    paper's test protocol) instead of native-scale ones."""
     import torch
 
     from . import create_model
@@ -156,6 +162,10 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
         if not lr > 0:
             raise ConfigError(f"lr must be > 0, got {lr!r}")
         rec = replace(rec, lr=lr)
+    if resize512_share is not None:
+        if not 0 <= resize512_share <= 1:
+            raise ConfigError(f"resize512_share must be in [0, 1], got {resize512_share!r}")
+        rec = replace(rec, resize512_share=resize512_share)
     if threads:
         torch.set_num_threads(threads)
     torch.manual_seed(seed)
