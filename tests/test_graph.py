@@ -1,5 +1,7 @@
 """Graph stages on small hand-drawn class maps with known answers."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -112,6 +114,30 @@ def test_corridor_graph_loop_with_entrance_stub_keeps_all_corners():
     g = corridor_graph(ring)
     degrees = sorted(g.degree(i) for i in range(len(g.nodes)))
     assert degrees == [1, 2, 2, 2, 2, 3]
+
+
+def test_corridor_graph_ends_a_wide_main_corridor_in_one_node_not_a_fork():
+    # a 60-px main corridor crossed by a longer 34-px one (the region's typical width), with an entrance
+    # notch in its end wall: the skeleton forks into the notch on a spur longer than 34 px
+    g = corridor_graph(band((500, 900), [(20, 233, 880, 267), (420, 20, 480, 480), (420, 17, 434, 20)]))
+    assert 30 <= g.width <= 38
+    ends = sorted((round(y), round(x)) for i, (x, y) in enumerate(g.nodes) if g.degree(i) == 1)
+    assert len(g.nodes) == 5 and len(ends) == 4
+    top, bottom = ends[0], ends[-1]
+    for y, x in (top, bottom):  # the main corridor's ends, on its centre line, half its width in
+        assert abs(x - 450) <= 12
+    assert abs(top[0] - 50) <= 16 and abs(bottom[0] - 450) <= 16
+
+
+def test_corridor_graph_puts_no_corner_in_a_straight_corridor_with_a_doorway_pocket():
+    # a straight corridor 1 degree off level, as the classical segmenter found it in synthetic hospital
+    # plan seed 9500 #36 (truth: two dead ends); a doorway 12 px deep and 36 px long leaves a pocket
+    # in its side, into which the skeleton grew a spur that the merging turned into a corner
+    data = np.load(Path(__file__).parent / "data" / "corridor_doorway_pocket.npz")
+    mask = np.unpackbits(data["bits"])[:np.prod(data["shape"])].reshape(data["shape"]).astype(bool)
+    g = corridor_graph(mask)
+    assert sorted(g.degree(i) for i in range(len(g.nodes))) == [1, 1]
+    assert sorted(round(x) for x, _ in g.nodes) == [pytest.approx(15, abs=12), pytest.approx(1100, abs=12)]
 
 
 def test_corridor_graph_empty():

@@ -30,16 +30,21 @@ def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle
                    wide_ratio: float = 1.9) -> SkeletonGraph:
     """Skeletonise a corridor region and reduce it to a graph of intersections.
 
-    Spurs shorter than the corridor width are pruned (the forks a skeleton grows into corners),
+    Spurs shorter than the corridor's width where they branch off are pruned (the forks a skeleton
+    grows into corners; a main corridor is often wider than its side corridors, so the local width
+    counts, from the region's typical width up to ``wide_ratio`` times it),
     chains running through space wider than ``wide_ratio`` corridor widths are cut (a room the
     corridor leaked into through a missed door) keeping the longest connected part, chains are split
-    where they turn by more than ``corner_angle`` degrees, and nodes closer than the width are merged.
+    where they turn by more than ``corner_angle`` degrees between a width before and a width after (so
+    the skeleton's bend into a doorway's pocket is no corner), and nodes closer than the local width
+    are merged.
 
     Parameters
     ----------
     mask : (H, W) ndarray of bool — one corridor region
     width : float, optional — corridor width in px; measured when not given
     """
+    import cv2
     from skimage.morphology import skeletonize
 
     mask = np.asarray(mask, bool)
@@ -54,18 +59,19 @@ def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle
     # cost grows with pixels, its answer is only needed to a fraction of the width
     f = max(1, int(w // 16))
     if f > 1:
-        import cv2
-
         crop = cv2.resize(crop.astype(np.uint8), (crop.shape[1] // f, crop.shape[0] // f),
                           interpolation=cv2.INTER_AREA) > 0
     skel = skeletonize(crop)
     nodes, edges = _trace(skel)
     graph = SkeletonGraph(nodes, edges, w / f)
-    _prune(graph, w / f)
-    if _drop_wide(graph, crop, w / f, max_ratio=wide_ratio):
-        _prune(graph, w / f)
+    dist = cv2.distanceTransform(np.pad(crop.astype(np.uint8), 1), cv2.DIST_L2, 5)[1:-1, 1:-1]
+    width_at = _local_width(dist, w / f, wide_ratio)
+    _prune(graph, width_at)
+    if _drop_wide(graph, dist, w / f, max_ratio=wide_ratio):
+        _prune(graph, width_at)
     _split_corners(graph, corner_angle, w / f)
-    _merge_close(graph, w / f)
+    _merge_close(graph, width_at)
+    _join_straight(graph, corner_angle, w / f)
     graph.width = w
     graph.nodes = [(x * f + x0, y * f + y0) for x, y in graph.nodes]
     graph.edges = [(a, b, length * f, [[px * f + x0, py * f + y0] for px, py in poly])
@@ -163,15 +169,30 @@ def _polyline_length(poly) -> float:
     return float(np.hypot(*np.diff(arr, axis=0).T).sum()) if len(arr) > 1 else 0.0
 
 
-def _prune(g: SkeletonGraph, width: float) -> None:
-    """Drop spurs shorter than the corridor width, then join chains through degree-2 nodes."""
+def _local_width(dist: np.ndarray, width: float, cap: float):
+    """(x, y) -> the corridor's width there: twice the distance to its walls, kept between the
+    region's typical ``width`` and ``cap`` times it (beyond that it is a room leaked into)."""
+    h, w = dist.shape
+
+    def at(point) -> float:
+        x, y = int(np.clip(round(point[0]), 0, w - 1)), int(np.clip(round(point[1]), 0, h - 1))
+        return float(np.clip(2 * dist[y, x], width, cap * width))
+    return at
+
+
+def _prune(g: SkeletonGraph, width_at) -> None:
+    """Drop spurs shorter than the corridor's width at the junction they leave, then join chains
+    through degree-2 nodes."""
     changed = True
     while changed:
         changed = False
         for k, (a, b, length, _) in enumerate(g.edges):
-            if a == b or length >= width:
+            if a == b:
                 continue
             da, db = g.degree(a), g.degree(b)
+            junction = a if db == 1 else b
+            if length >= width_at(g.nodes[junction]):
+                continue
             if (da == 1 and db >= 3) or (db == 1 and da >= 3):
                 del g.edges[k]
                 changed = True
@@ -181,13 +202,12 @@ def _prune(g: SkeletonGraph, width: float) -> None:
     _drop_unused_nodes(g)
 
 
-def _drop_wide(g: SkeletonGraph, mask: np.ndarray, width: float, *, max_ratio: float) -> bool:
-    """Cut chains whose median local width exceeds ``max_ratio`` widths; keep the longest component."""
-    import cv2
+def _drop_wide(g: SkeletonGraph, dist: np.ndarray, width: float, *, max_ratio: float) -> bool:
+    """Cut chains whose median local width (``dist``: distance to the walls) exceeds ``max_ratio``
+    widths; keep the longest component."""
     import networkx as nx
 
-    dist = cv2.distanceTransform(np.pad(mask.astype(np.uint8), 1), cv2.DIST_L2, 5)[1:-1, 1:-1]
-    h, w = mask.shape
+    h, w = dist.shape
 
     def local_width(poly):
         pts = np.clip(np.round(np.asarray(poly)).astype(int), 0, [w - 1, h - 1])
@@ -206,13 +226,17 @@ def _drop_wide(g: SkeletonGraph, mask: np.ndarray, width: float, *, max_ratio: f
     return changed
 
 
-def _join_degree_two(g: SkeletonGraph) -> bool:
+def _join_degree_two(g: SkeletonGraph, keep=None) -> bool:
+    """Join the two chains through the first degree-2 node that ``keep(back, ahead)`` does not keep
+    (``back`` runs from the node back along one chain, ``ahead`` on along the other); whether one was."""
     for i in range(len(g.nodes)):
         touching = [k for k, e in enumerate(g.edges) if i in e[:2] and e[0] != e[1]]
         if len(touching) == 2 and g.degree(i) == 2:
             (a1, b1, l1, p1), (a2, b2, l2, p2) = g.edges[touching[0]], g.edges[touching[1]]
             p1 = p1 if b1 == i else p1[::-1]
             p2 = p2 if a2 == i else p2[::-1]
+            if keep is not None and keep(p1[::-1], p2):
+                continue
             start = a1 if b1 == i else b1
             end = b2 if a2 == i else a2
             for k in sorted(touching, reverse=True):
@@ -220,6 +244,36 @@ def _join_degree_two(g: SkeletonGraph) -> bool:
             g.edges.append((start, end, l1 + l2, p1 + p2[1:]))
             return True
     return False
+
+
+def _join_straight(g: SkeletonGraph, angle: float, width: float) -> None:
+    """Remove degree-2 nodes where the chain runs on straight (a corner merged away into a doorway's
+    pocket, say): it turns by less than ``angle`` between a width before the node and a width after."""
+    def turns(back, ahead) -> bool:
+        return _turn(back, ahead, width) > angle
+
+    while _join_degree_two(g, keep=turns):
+        pass
+    _drop_unused_nodes(g)
+
+
+def _turn(back, ahead, width: float) -> float:
+    """Degrees a chain turns at a point, between where it is ``width`` px before it (along ``back``,
+    which runs backward from the point) and ``width`` px after it (along ``ahead``); 180 where a
+    side is too short to tell, so the point stays."""
+    v1 = np.subtract(back[0], _point_along(back, width))
+    v2 = np.subtract(_point_along(ahead, width), ahead[0])
+    n1, n2 = np.linalg.norm(v1), np.linalg.norm(v2)
+    if min(n1, n2) < 1:
+        return 180.0
+    return float(np.degrees(np.arccos(np.clip(np.dot(v1, v2) / (n1 * n2), -1, 1))))
+
+
+def _point_along(poly, distance: float):
+    """The point of ``poly`` ``distance`` px along it from its start (its end if it is shorter)."""
+    pts = np.asarray(poly, float)
+    along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
+    return pts[min(len(pts) - 1, int(np.searchsorted(along, distance)))]
 
 
 def _drop_unused_nodes(g: SkeletonGraph) -> None:
@@ -234,7 +288,8 @@ def _drop_unused_nodes(g: SkeletonGraph) -> None:
 
 
 def _split_corners(g: SkeletonGraph, angle: float, width: float) -> None:
-    """Insert a corner node where a chain turns sharply (Douglas-Peucker vertices)."""
+    """Insert a corner node where a chain turns sharply: at Douglas-Peucker vertices where the
+    chain's direction a width before and a width after differ by more than ``angle``."""
     import cv2
 
     new_edges = []
@@ -248,10 +303,10 @@ def _split_corners(g: SkeletonGraph, angle: float, width: float) -> None:
             simple = np.vstack([simple, pts[-1:]])  # a ring: OpenCV drops the repeated end point
         cuts = []
         for k in range(1, len(simple) - 1):
-            v1, v2 = simple[k] - simple[k - 1], simple[k + 1] - simple[k]
-            turn = np.degrees(np.arccos(np.clip(np.dot(v1, v2) / (np.linalg.norm(v1) * np.linalg.norm(v2) + 1e-9), -1, 1)))
-            if turn > angle:
-                cuts.append(int(np.argmin(np.hypot(*(pts - simple[k]).T))))
+            cut = int(np.argmin(np.hypot(*(pts - simple[k]).T)))
+            # a doorway's pocket in the corridor's side bends the skeleton for less than a width
+            if _turn(pts[cut::-1], pts[cut:], width) > angle:
+                cuts.append(cut)
         if not cuts:
             new_edges.append((a, b, length, poly))
             continue
@@ -267,18 +322,20 @@ def _split_corners(g: SkeletonGraph, angle: float, width: float) -> None:
     g.edges = new_edges
 
 
-def _merge_close(g: SkeletonGraph, width: float) -> None:
-    """Merge nodes joined by an edge shorter than the width, or closer than the width."""
+def _merge_close(g: SkeletonGraph, width_at) -> None:
+    """Merge nodes joined by an edge shorter than the local width, or closer than it (the wider of
+    the two nodes' widths)."""
     while True:
         pair = None
+        widths = [width_at(n) for n in g.nodes]
         for k, (a, b, length, _) in enumerate(g.edges):
-            if a != b and length < width * 0.9:
+            if a != b and length < max(widths[a], widths[b]) * 0.9:
                 pair = (a, b)
                 break
         if pair is None:
             for i in range(len(g.nodes)):
                 for j in range(i + 1, len(g.nodes)):
-                    if np.hypot(*np.subtract(g.nodes[i], g.nodes[j])) < width * 0.9:
+                    if np.hypot(*np.subtract(g.nodes[i], g.nodes[j])) < max(widths[i], widths[j]) * 0.9:
                         pair = (i, j)
                         break
                 if pair:
@@ -286,6 +343,7 @@ def _merge_close(g: SkeletonGraph, width: float) -> None:
         if pair is None:
             break
         a, b = pair
+        local = max(widths[a], widths[b])
         da, db = g.degree(a), g.degree(b)
         # a junction keeps its place; otherwise meet in the middle
         keep = g.nodes[a] if da > db else g.nodes[b] if db > da else tuple(np.mean([g.nodes[a], g.nodes[b]], axis=0))
@@ -293,7 +351,7 @@ def _merge_close(g: SkeletonGraph, width: float) -> None:
         edges = []
         for x, y, length, poly in g.edges:
             x, y = (a if x == b else x), (a if y == b else y)
-            if x == y and length < width * 2:
+            if x == y and length < local * 2:
                 continue  # the merged edge itself, or a tiny loop
             edges.append((x, y, length, poly))
         g.edges = edges

@@ -26,7 +26,7 @@ class NeuralSegmenter(Segmenter):
         averaged), which also bounds the position attention's memory.
     flips : {1, 2, 4}
         Test-time augmentation: each tile also runs mirrored left-right (2) and upside down (4), and
-        the probabilities are averaged; costs that many times the time (gain measured in benchmarks/).
+        the probabilities are averaged; costs that many times the time.
     """
 
     model_name = ""
