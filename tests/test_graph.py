@@ -129,6 +129,21 @@ def test_corridor_graph_ends_a_wide_main_corridor_in_one_node_not_a_fork():
     assert abs(top[0] - 50) <= 16 and abs(bottom[0] - 450) <= 16
 
 
+@pytest.mark.parametrize("extra, nodes", [
+    # a room the corridor leaked into through a missed door (34 px wide): no nodes in it
+    ([(400, 267, 434, 275), (340, 275, 520, 440)], [(35, 248), (863, 247)]),
+    ([(400, 267, 434, 275), (360, 275, 480, 500)], [(35, 248), (863, 247)]),
+    # a main corridor twice as wide as the long one it meets, and four times as long as it is wide
+    ([(410, 267, 490, 580)], [(35, 248), (449, 268), (447, 540), (863, 247)]),
+])
+def test_corridor_graph_cuts_rooms_leaked_into_but_keeps_wide_corridors(extra, nodes):
+    g = corridor_graph(band((600, 900), [(20, 233, 880, 267), *extra]))
+    found = sorted(g.nodes)
+    assert len(found) == len(nodes)
+    for (x, y), (tx, ty) in zip(found, sorted(nodes)):
+        assert np.hypot(x - tx, y - ty) <= 12
+
+
 def test_corridor_graph_puts_no_corner_in_a_straight_corridor_with_a_doorway_pocket():
     # a straight corridor 1 degree off level, as the classical segmenter found it in synthetic hospital
     # plan seed 9500 #36 (truth: two dead ends); a doorway 12 px deep and 36 px long leaves a pocket
@@ -270,3 +285,26 @@ def test_a_gap_the_walls_go_on_from_is_a_corridor_cut_not_a_door():
     assert not _continues_through(labels, door, 1)  # the corridor runs on along the gap
     labels, door = _corridor_with_gap(room_behind=True)
     assert not _continues_through(labels, door, 2) and not _continues_through(labels, door, 1)
+
+
+@pytest.mark.parametrize("entrance", [False, True])
+def test_a_wide_unnamed_space_cut_off_a_corridor_joins_it_when_it_leads_outside(entrance):
+    # a 34-px corridor (label 1) and a 70-px unnamed stub off it (label 2), a gap as wide as the
+    # stub bridged between them; a stub that wide is a room unless the building's entrance is in it
+    from floortopo.graph.corridors import merge_corridor_pieces
+    from floortopo.graph.doors import DoorRegion
+    from floortopo.graph.rooms import describe_region
+
+    labels = np.zeros((260, 600), np.int32)
+    labels[200:234, 10:590] = 1
+    labels[40:196, 200:270] = 2
+    mouth = DoorRegion((235.0, 198.0), 70.0, (1, 2), "door", None, (196, 200, np.ones((4, 70), bool)))
+    doors = [mouth]
+    if entrance:
+        doors.append(DoorRegion((235.0, 38.0), 60.0, (2,), "opening", "entrance", (36, 205, np.ones((4, 60), bool))))
+    regions = [describe_region(labels, k) for k in (1, 2)]
+    names = {1: (None, None, None), 2: (None, None, None)}
+    corridors = {1}
+    merge_corridor_pieces(labels, regions, doors, names, corridors)
+    assert (mouth in doors) is not entrance
+    assert set(np.unique(labels)) == ({0, 1} if entrance else {0, 1, 2})

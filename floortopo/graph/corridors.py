@@ -72,13 +72,15 @@ def _continues_through(labels: np.ndarray, door, label: int) -> bool:
 def merge_corridor_pieces(labels: np.ndarray, regions: list, doors: list, names: dict, corridors: set, *,
                           ratio: float = 0.75) -> None:
     """Undo false doors across a corridor: join two corridors, or a corridor and an unnamed
-    neighbour at most 1.6 times as wide, when the "door" between them is nearly as wide as the
-    narrower (a junction or a corridor's end cut off by a gap the segmenter bridged) and the walls
-    on one side at least go on from both ends of it. Updates all arguments in place.
+    neighbour at most 1.6 times as wide (any width where the neighbour has an entrance to the
+    outside: an entrance hall), when the "door" between them is nearly as wide as the narrower (a
+    junction or a corridor's end cut off by a gap the segmenter bridged) and the walls on one side
+    at least go on from both ends of it. Updates all arguments in place.
     """
     from .rooms import describe_region
 
     by_label = {r.label: r for r in regions}
+    entrances = {r for d in doors if d.kind == "opening" and d.type == "entrance" for r in d.rooms}
     shapes = {}
 
     def shape(label):
@@ -99,7 +101,8 @@ def merge_corridor_pieces(labels: np.ndarray, regions: list, doors: list, names:
             if name and not is_corridor_name(name) and text_role(name) == "name":
                 continue
             both = other in corridors
-            if not both and (d.width < ratio * shape(other).width or shape(other).width > 1.6 * shape(keep).width
+            wider = shape(other).width > 1.6 * shape(keep).width and other not in entrances
+            if not both and (d.width < ratio * shape(other).width or wider
                              or not (_continues_through(labels, d, other) or _continues_through(labels, d, keep))):
                 continue  # a real door is narrower than the room behind it, and rooms are wider than corridors
             if both and d.width < ratio * min(shape(other).width, shape(keep).width):

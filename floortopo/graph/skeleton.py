@@ -32,12 +32,12 @@ def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle
 
     Spurs shorter than the corridor's width where they branch off are pruned (the forks a skeleton
     grows into corners; a main corridor is often wider than its side corridors, so the local width
-    counts, from the region's typical width up to ``wide_ratio`` times it),
-    chains running through space wider than ``wide_ratio`` corridor widths are cut (a room the
-    corridor leaked into through a missed door) keeping the longest connected part, chains are split
-    where they turn by more than ``corner_angle`` degrees between a width before and a width after (so
-    the skeleton's bend into a doorway's pocket is no corner), and nodes closer than the local width
-    are merged.
+    counts, from the region's typical width up to ``wide_ratio`` times it). Chains through space
+    wider than ``wide_ratio`` widths and less than twice as long as that are cut (a room the
+    corridor leaked into through a missed door), keeping the longest connected part. Chains are
+    split where they turn by more than ``corner_angle`` degrees between a width before and a width
+    after (so the skeleton's bend into a doorway's pocket is no corner), and nodes closer than the
+    local width are merged.
 
     Parameters
     ----------
@@ -204,7 +204,7 @@ def _prune(g: SkeletonGraph, width_at) -> None:
 
 def _drop_wide(g: SkeletonGraph, dist: np.ndarray, width: float, *, max_ratio: float) -> bool:
     """Cut chains whose median local width (``dist``: distance to the walls) exceeds ``max_ratio``
-    widths; keep the longest component."""
+    widths, unless they are at least twice as long as that; keep the longest component."""
     import networkx as nx
 
     h, w = dist.shape
@@ -213,7 +213,9 @@ def _drop_wide(g: SkeletonGraph, dist: np.ndarray, width: float, *, max_ratio: f
         pts = np.clip(np.round(np.asarray(poly)).astype(int), 0, [w - 1, h - 1])
         return 2 * float(np.median(dist[pts[:, 1], pts[:, 0]]))
 
-    kept = [e for e in g.edges if local_width(e[3]) <= max_ratio * width]
+    # a wide chain at least twice as long as it is wide is a main corridor or a hall; the skeleton of
+    # a room leaked into runs about as long as the room is wide
+    kept = [e for e in g.edges if local_width(e[3]) <= max_ratio * width or e[2] >= 2 * local_width(e[3])]
     if not kept:
         return False
     net = nx.MultiGraph()
