@@ -29,7 +29,7 @@ from floortopo.synth import generate_plan
 
 RESULTS = Path(__file__).parent / "results"
 TEST_SEED = 777
-TUNING_SEEDS = (5000, 6000, 8000, 9100, 9200, 9300, 9400)  # what the classical segmenter was tuned on
+TUNING_SEEDS = (5000, 6000, 8000, 9100, 9200, 9300, 9400, 9500, 9600)  # what the classical segmenter was tuned on
 TARGETS = "rooms >= 99 %, doors >= 98 %, intersections >= 95 %, FP <= 2 %, names >= 95 %, adjacency >= 97 %"
 SETS = {"hospital": "synthetic hospital plans", "residential": "synthetic residential plans (no targets set)",
         "r3d": "R3D test (rooms and doors only)"}
