@@ -274,11 +274,13 @@ def test_calibrated_bias_undoes_a_door_prior(tmp_path, monkeypatch):
     np.testing.assert_array_equal(create_segmenter("cefrn", weights=str(tmp_path)).segment(images[0]), masks[0])
 
 
-def test_train_rejects_unknown_precision(tmp_path):
+def test_train_rejects_unknown_precision_and_a_share_outside_0_1(tmp_path):
     from floortopo.segment.neural.train import train
 
     with pytest.raises(ConfigError, match="precision must be fp32 or bf16"):
         train(model_name="cefrn", data="synth:hospital:1", out=tmp_path, precision="fp16", progress=False)
+    with pytest.raises(ConfigError, match=r"resize512_share must be in \[0, 1\], got 1.5"):
+        train(model_name="cefrn", data="synth:hospital:1", out=tmp_path, resize512_share=1.5, progress=False)
 
 
 @pytest.mark.parametrize("name", ["cefrn", "unetpp"])
