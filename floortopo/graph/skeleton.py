@@ -65,7 +65,7 @@ def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle
     nodes, edges = _trace(skel)
     graph = SkeletonGraph(nodes, edges, w / f)
     dist = cv2.distanceTransform(np.pad(crop.astype(np.uint8), 1), cv2.DIST_L2, 5)[1:-1, 1:-1]
-    width_at = _local_width(dist, w / f, wide_ratio)
+    width_at = _width_at(dist, w / f, wide_ratio)
     _prune(graph, width_at)
     if _drop_wide(graph, dist, w / f, max_ratio=wide_ratio):
         _prune(graph, width_at)
@@ -169,7 +169,7 @@ def _polyline_length(poly) -> float:
     return float(np.hypot(*np.diff(arr, axis=0).T).sum()) if len(arr) > 1 else 0.0
 
 
-def _local_width(dist: np.ndarray, width: float, cap: float):
+def _width_at(dist: np.ndarray, width: float, cap: float):
     """(x, y) -> the corridor's width there: twice the distance to its walls, kept between the
     region's typical ``width`` and ``cap`` times it (beyond that it is a room leaked into)."""
     h, w = dist.shape
@@ -209,13 +209,13 @@ def _drop_wide(g: SkeletonGraph, dist: np.ndarray, width: float, *, max_ratio: f
 
     h, w = dist.shape
 
-    def local_width(poly):
+    def chain_width(poly):  # the median width along a chain
         pts = np.clip(np.round(np.asarray(poly)).astype(int), 0, [w - 1, h - 1])
         return 2 * float(np.median(dist[pts[:, 1], pts[:, 0]]))
 
     # a wide chain at least twice as long as it is wide is a main corridor or a hall; the skeleton of
     # a room leaked into runs about as long as the room is wide
-    kept = [e for e in g.edges if local_width(e[3]) <= max_ratio * width or e[2] >= 2 * local_width(e[3])]
+    kept = [e for e in g.edges if chain_width(e[3]) <= max_ratio * width or e[2] >= 2 * chain_width(e[3])]
     if not kept:
         return False
     net = nx.MultiGraph()
