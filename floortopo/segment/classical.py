@@ -441,9 +441,9 @@ def _leaf_pairs(mass: np.ndarray, depth: np.ndarray, max_gap: float, k: int = 6)
     med_m, med_c = np.median(win(mass, 2 * k), axis=1), np.median(win(depth, 2 * k), axis=1)
     js = np.arange(3 * k, n - 3 * k)
     ma, mb, ca, cb = med_m[js - 3 * k], med_m[js + k], med_c[js - 3 * k], med_c[js + k]
-    mid = np.convolve(mass, np.ones(3) / 3, mode="same")[js]
+    excess = np.convolve(mass, np.ones(3) / 3, mode="same")[js] - np.maximum(ma, mb)
     peak = (mass[js] >= mass[js - 1]) & (mass[js] >= mass[js + 1])
-    ok = peak & (mid - np.maximum(ma, mb) >= 0.6) & (np.abs(ca - cb) >= 0.7) & (np.abs(ma - mb) <= 0.4)
+    ok = peak & (excess >= 0.6) & (np.abs(ca - cb) >= 0.7) & (np.abs(ma - mb) <= 0.4)
     for i in np.flatnonzero(ok):
         j = int(js[i])
         half = min(j - _leaf_end(smooth_mass, smooth_depth, j - k, -1, ma[i], ca[i]),
@@ -452,7 +452,7 @@ def _leaf_pairs(mass: np.ndarray, depth: np.ndarray, max_gap: float, k: int = 6)
             continue
         # leaves are solid lines, even along their length (unlike hatching, or a crossing wall)
         if max(np.std(mass[j - half + 2:j - k]), np.std(mass[j + k:j + half - 2])) <= 0.2:
-            found.append((float(mid[i] - max(ma[i], mb[i])), j - half, j + half))
+            found.append((float(excess[i]), j - half, j + half))
     # a leaf's far end against the wall is thicker too: of overlapping stretches keep the thickest middle
     out: list[tuple[int, int]] = []
     for _, s, e in sorted(found, reverse=True):
