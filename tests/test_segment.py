@@ -149,6 +149,31 @@ def test_classical_finds_a_double_door_as_wide_as_its_room_and_leaves_a_corridor
     assert not (out[mouth] == 2).any(), "the side corridor's mouth was closed as a door"
 
 
+def _corner_door_plan():
+    """Two rooms (4-px walls) beside an outer wall. The left room's door is at the corner where
+    its side wall meets the outer wall: the leaf, drawn as thick as a wall, lies open along the outer
+    wall and hides the short jamb. Further right a wall stops short of the outer wall with nothing
+    drawn beside the gap (a passage). Returns (image, door box, passage box)."""
+    import cv2
+
+    img = np.full((300, 400, 3), 255, np.uint8)
+    ink = np.zeros((300, 400), np.uint8)
+    ink[20:24, 20:380] = ink[250:254, 20:380] = ink[20:254, 20:24] = ink[20:254, 376:380] = 1
+    ink[20:211, 150:154] = ink[241:250, 150:154] = 1  # the side wall, a 30-px door gap, a 9-px jamb
+    ink[241:248, 154:184] = 1  # the open leaf, 7 px thick, along the outer wall
+    cv2.ellipse(ink, (153, 240), (30, 30), 0, 270, 360, 1, 1)  # its swing arc from the gap's top
+    ink[20:212, 270:274] = 1  # a wall stopping 38 px short of the outer wall
+    img[ink > 0] = 0
+    return img, (slice(213, 239), slice(150, 154)), (slice(214, 248), slice(270, 274))
+
+
+def test_classical_finds_a_door_at_a_corner_whose_open_leaf_hides_its_jamb():
+    img, door, passage = _corner_door_plan()
+    out = create_segmenter("classical").segment(img)
+    assert (out[door] == 2).any(axis=1).mean() > 0.9, "the door by the corner was missed"
+    assert not (out[passage] == 2).any(), "a passage with no door drawn was closed as a door"
+
+
 def _corridor_rooms(t: int, *, top: int) -> np.ndarray:
     """A 300x420 wall mask, every wall ``t`` px thick: outer walls, a corridor whose walls start at
     rows ``top`` and 170, and room dividers every 100 px on both sides of it."""

@@ -304,17 +304,29 @@ def _junction(walls: np.ndarray, x: int, y: int, gw: int, gh: int, thickness: fl
         (channel(walls, 1) and _wall_across(walls, x + gw // 2, y, gh, -1, 4 * gw))
 
 
+def _run(walls: np.ndarray, rows: slice, x: int, step: int, n: int) -> int:
+    """How far (px, at most ``n``) the wall in ``rows`` runs on along them from column ``x`` (step -1:
+    leftwards from ``x - 1``; 1: rightwards from ``x``), over breaks of up to 2 px (as at the gap's end)."""
+    seg = walls[rows, x:x + n] if step > 0 else walls[rows, max(0, x - n):x][:, ::-1]
+    off = np.append(seg.mean(axis=0) < 0.5, [True] * 3)
+    return int(np.flatnonzero(off[:-2] & off[1:-1] & off[2:])[0])
+
+
 def _swing_symbol(walls: np.ndarray, ink: np.ndarray, x: int, y: int, gw: int, gh: int) -> bool:
     """Whether door leaves and arcs fill the square beside the gap on one side: thin ink under
     every column of the gap, and in every row of the first half-width (a double door's leaves are
     half as long). A corridor's mouth that looks like a junction is empty there."""
-    h = walls.shape[0]
+    h, w = walls.shape
     cols = slice(x + 1, x + gw - 1)
-    for rows in (slice(max(0, y - gw), y), slice(y + gh, min(h, y + gh + gw))):
+    # by the gap, the leaf stands at a jamb or the arc leaves one: look a few px past the gap's ends
+    ends = slice(max(0, x - 3), min(w, x + gw + 3))
+    reach = gw + gh  # the arc's radius, from a hinge in the wall
+    for rows in (slice(max(0, y - reach), y), slice(y + gh, min(h, y + gh + reach))):
         sym = ink[rows, cols] & ~walls[rows, cols]
         if sym.shape[0] < gw // 2 or sym.shape[1] < 2:
             continue
-        near = sym[::-1] if rows.stop == y else sym  # rows ordered outward from the gap
+        near = ink[rows, ends] & ~walls[rows, ends]
+        near = near[::-1] if rows.stop == y else near  # rows ordered outward from the gap
         if sym.any(axis=0).mean() >= 0.8 and near[:max(3, gw // 2)].any(axis=1).mean() >= 0.8:
             return True
     return False
@@ -518,7 +530,7 @@ def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: 
     """Gaps along rows between collinear horizontal wall pieces, as wall-thick bands.
 
     Only horizontal pieces anchor the closing, so a vertical wall or an open door leaf standing
-    beside a gap cannot be bridged to. ``runs_on``: walls and the doors already found in them
+    beside a gap cannot be bridged to, except by a door at a corner (below). ``runs_on``: walls and the doors already found in them
     (see ``_junction``).
     """
     import cv2
@@ -532,10 +544,33 @@ def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: 
     horizontal = cv2.morphologyEx(w8 & (1 - vertical), cv2.MORPH_OPEN, np.ones((1, short), np.uint8))
     # anchors may stand a junction's width beyond the gap (the stem of a T was removed above)
     length = int(max_gap + 2 * thickness) | 1
-    closed = cv2.morphologyEx(horizontal, cv2.MORPH_CLOSE, np.ones((1, length), np.uint8))
-    gap = ((closed > 0) & ~walls).astype(np.uint8)
+    closed = _closed_rows(horizontal, length)
+    doors, windows = _gap_bands(closed & ~walls, walls, ink, thickness, max_gap, runs_on=runs_on)
+    # a door by a corner: an open leaf as thick as the wall, lying along the crossing wall, can hide the
+    # short jamb between them, leaving the gap no horizontal anchor on that side; the crossing wall
+    # anchors it then, where a door's swing symbol stands beside the gap
+    by_corner = _closed_rows(w8, length) & ~walls & ~closed
+    d, _ = _gap_bands(by_corner, walls, ink, thickness, max_gap, runs_on=runs_on, by_corner=True)
+    return doors | d, windows
+
+
+def _closed_rows(mask: np.ndarray, length: int) -> np.ndarray:
+    """``mask`` closed along rows over ``length`` px, as booleans."""
+    import cv2
+
+    return cv2.morphologyEx(mask, cv2.MORPH_CLOSE, np.ones((1, length), np.uint8)) > 0
+
+
+def _gap_bands(gap: np.ndarray, walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: float, *,
+               runs_on: np.ndarray | None, by_corner: bool = False):
+    """Door and window bands among the candidate ``gap`` pixels: wall-thick bands up to ``max_gap`` long
+    whose wall continues at both ends and that are not a corridor's mouth. ``by_corner`` (one end may be
+    a crossing wall) demands a swing symbol beside the band and a wall running on from the other end
+    well past the gap's width (an open leaf drawn like a wall is a gap width long at most)."""
+    import cv2
+
     # a wall edge a pixel off straight leaves one-row slivers: keep only bands at least half a wall thick
-    gap = cv2.morphologyEx(gap, cv2.MORPH_OPEN, np.ones((max(2, int(thickness * 0.5)), 1), np.uint8))
+    gap = cv2.morphologyEx(gap.astype(np.uint8), cv2.MORPH_OPEN, np.ones((max(2, int(thickness * 0.5)), 1), np.uint8))
     n, labels, stats, _ = cv2.connectedComponentsWithStats(gap, connectivity=4)
     doors = np.zeros(walls.shape, bool)
     windows = np.zeros(walls.shape, bool)
@@ -550,7 +585,11 @@ def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: 
         right = walls[rows, x + gw:x + gw + 3].any(axis=1).mean() if x + gw < walls.shape[1] else 0
         if left < 0.5 or right < 0.5:
             continue
-        if _junction(walls, x, y, gw, gh, thickness, runs_on=runs_on) and not _swing_symbol(walls, ink, x, y, gw, gh):
+        swing = _swing_symbol(walls, ink, x, y, gw, gh)
+        if by_corner and not (swing and max(_run(walls, rows, x, -1, 2 * gw), _run(walls, rows, x + gw, 1, 2 * gw))
+                              >= 1.5 * gw):
+            continue
+        if _junction(walls, x, y, gw, gh, thickness, runs_on=runs_on) and not swing:
             continue
         region = labels[y:y + gh, x:x + gw] == i
         inner = ink[y:y + gh, x + 2:max(x + 3, x + gw - 2)]
