@@ -174,6 +174,31 @@ def test_classical_finds_a_door_at_a_corner_whose_open_leaf_hides_its_jamb():
     assert not (out[passage] == 2).any(), "a passage with no door drawn was closed as a door"
 
 
+def _double_door_at_corners_plan():
+    """A room (4-px walls) entered from a corridor below through a 68-px double door in its side wall,
+    whose two leaves, as thick as a wall, lie open along the walls at both ends of the gap (the lower
+    one on the corridor's wall). Returns (image, door box, box between the leaves)."""
+    import cv2
+
+    img = np.full((300, 400, 3), 255, np.uint8)
+    ink = np.zeros((300, 400), np.uint8)
+    ink[20:24, 20:380] = ink[276:280, 20:380] = ink[20:280, 20:24] = ink[20:280, 376:380] = 1
+    ink[20:150, 150:154] = 1  # the side wall, down to the gap
+    ink[224:228, 20:380] = 1  # the corridor's wall
+    ink[146:152, 118:150] = ink[218:226, 118:150] = 1  # the open leaves
+    cv2.ellipse(ink, (152, 150), (34, 34), 0, 90, 180, 1, 1)
+    cv2.ellipse(ink, (152, 218), (34, 34), 0, 180, 270, 1, 1)
+    img[ink > 0] = 0
+    return img, (slice(152, 216), slice(150, 154)), (slice(156, 212), slice(120, 146))
+
+
+def test_classical_finds_a_double_door_whose_leaves_lie_open_along_the_walls_at_both_ends():
+    img, door, between = _double_door_at_corners_plan()
+    out = create_segmenter("classical").segment(img)
+    assert (out[door] == 2).any(axis=1).mean() > 0.9, "the double door was missed"
+    assert not (out[between] == 2).any(), "the space between the open leaves was taken for a door"
+
+
 def _corridor_rooms(t: int, *, top: int) -> np.ndarray:
     """A 300x420 wall mask, every wall ``t`` px thick: outer walls, a corridor whose walls start at
     rows ``top`` and 170, and room dividers every 100 px on both sides of it."""

@@ -548,8 +548,10 @@ def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: 
     doors, windows = _gap_bands(closed & ~walls, walls, ink, thickness, max_gap, runs_on=runs_on)
     # a door by a corner: an open leaf as thick as the wall, lying along the crossing wall, can hide the
     # short jamb between them, leaving the gap no horizontal anchor on that side; the crossing wall
-    # anchors it then, where a door's swing symbol stands beside the gap
-    by_corner = _closed_rows(w8, length) & ~walls & ~closed
+    # anchors it then, where a door's swing symbol stands beside the gap; only in rows of a horizontal
+    # piece, so that the space between two leaves lying open along crossing walls is not a candidate
+    in_line = cv2.dilate(horizontal, np.ones((1, 2 * length + 1), np.uint8)) > 0
+    by_corner = _closed_rows(w8, length) & ~walls & ~closed & in_line
     d, _ = _gap_bands(by_corner, walls, ink, thickness, max_gap, runs_on=runs_on, by_corner=True)
     return doors | d, windows
 
