@@ -308,3 +308,15 @@ def test_a_wide_unnamed_space_cut_off_a_corridor_joins_it_when_it_leads_outside(
     merge_corridor_pieces(labels, regions, doors, names, corridors)
     assert (mouth in doors) is not entrance
     assert set(np.unique(labels)) == ({0, 1} if entrance else {0, 1, 2})
+
+
+def test_fill_small_holes_matches_skimage_remove_small_holes_on_random_masks():
+    from skimage.morphology import remove_small_holes
+
+    from floortopo.raster import fill_small_holes
+
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        mask = rng.random((40, 50)) < rng.uniform(0.3, 0.9)
+        size = int(rng.integers(0, 30))
+        assert np.array_equal(fill_small_holes(mask, size), remove_small_holes(mask, max_size=size))

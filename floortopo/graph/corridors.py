@@ -19,12 +19,13 @@ def region_shape(region_mask: np.ndarray, *, hole_fraction: float = 0.25) -> Sha
     """Width and elongation of a space, with holes under ``hole_fraction`` of its area filled first:
     furniture drawn in a room would make it measure as a ring of narrow passages."""
     import cv2
-    from skimage.morphology import remove_small_holes
+
+    from ..raster import fill_small_holes
 
     area = float(region_mask.sum())
     if area == 0:
         return Shape(0.0, 0.0)
-    m = remove_small_holes(region_mask.astype(bool), max_size=int(hole_fraction * area)).astype(np.uint8)
+    m = fill_small_holes(region_mask.astype(bool), int(hole_fraction * area)).astype(np.uint8)
     area = float(m.sum())
     dist = cv2.distanceTransform(np.pad(m, 1), cv2.DIST_L2, 5)
     ridge = dist[(dist > 0) & (dist >= cv2.dilate(dist, np.ones((3, 3), np.uint8)) - 1e-3)]
