@@ -320,3 +320,16 @@ def test_fill_small_holes_matches_skimage_remove_small_holes_on_random_masks():
         mask = rng.random((40, 50)) < rng.uniform(0.3, 0.9)
         size = int(rng.integers(0, 30))
         assert np.array_equal(fill_small_holes(mask, size), remove_small_holes(mask, max_size=size))
+
+
+def test_drop_small_rooms_gives_what_label_rooms_gives_for_the_larger_area():
+    from floortopo.graph.rooms import drop_small_rooms
+
+    free = np.zeros((120, 200), bool)
+    for x0, x1, y0, y1 in ((10, 60, 10, 60), (70, 80, 10, 20), (90, 190, 10, 110), (10, 30, 70, 90)):
+        free[y0:y1, x0:x1] = True  # rooms of 2500, 100, 10000 and 400 px
+    labels, regions = label_rooms(free, min_area=50)
+    got_labels, got = drop_small_rooms(labels, regions, 450)
+    want_labels, want = label_rooms(free, min_area=450)
+    assert [r.area for r in want] == [2500, 10000]
+    assert got == want and np.array_equal(got_labels, want_labels)

@@ -71,18 +71,19 @@ def _continues_through(labels: np.ndarray, door, label: int) -> bool:
 
 
 def merge_corridor_pieces(labels: np.ndarray, regions: list, doors: list, names: dict, corridors: set, *,
-                          ratio: float = 0.75) -> None:
+                          ratio: float = 0.75, shapes: dict | None = None) -> None:
     """Undo false doors across a corridor: join two corridors, or a corridor and an unnamed
     neighbour at most 1.6 times as wide (any width where the neighbour has an entrance to the
     outside: an entrance hall), when the "door" between them is nearly as wide as the narrower (a
     junction or a corridor's end cut off by a gap the segmenter bridged) and the walls on one side
-    at least go on from both ends of it. Updates all arguments in place.
+    at least go on from both ends of it. Updates all arguments in place; ``shapes`` (label ->
+    :func:`region_shape`, measured on the region's box as here) saves measuring them again.
     """
     from .rooms import describe_region
 
     by_label = {r.label: r for r in regions}
     entrances = {r for d in doors if d.kind == "opening" and d.type == "entrance" for r in d.rooms}
-    shapes = {}
+    shapes = {} if shapes is None else shapes
 
     def shape(label):
         if label not in shapes:

@@ -74,6 +74,18 @@ def label_rooms(free: np.ndarray, *, min_area: float = 100.0, simplify: float = 
     return relabelled, regions
 
 
+def drop_small_rooms(labels: np.ndarray, regions: list, min_area: float):
+    """:func:`label_rooms`' answer as if it had been asked for ``min_area``: smaller regions become
+    label 0 and the rest are numbered 1..n again, in the same order."""
+    from dataclasses import replace
+
+    keep = [r for r in regions if r.area >= min_area]
+    new_ids = np.zeros(int(labels.max()) + 1, np.int32)
+    for k, r in enumerate(keep, 1):
+        new_ids[r.label] = k
+    return new_ids[labels], [replace(r, label=k) for k, r in enumerate(keep, 1)]
+
+
 def _open_fraction(labels: np.ndarray, n: int, footprint: np.ndarray) -> np.ndarray:
     """Per label: the share of its outline pixels that touch the outside of the footprint."""
     import cv2

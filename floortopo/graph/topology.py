@@ -11,7 +11,7 @@ from ..mapschema import FloorMap
 from .corridors import is_corridor, merge_corridor_pieces, region_shape
 from .doors import add_door_node, find_doors
 from .masks import denoise
-from .rooms import building_footprint, label_rooms
+from .rooms import building_footprint, drop_small_rooms, label_rooms
 from .semantic import name_of, room_texts
 from .skeleton import corridor_graph
 
@@ -58,8 +58,7 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     if regions:  # boxes of furniture drawn as heavy as walls are far smaller than the plan's rooms
         typical = float(np.median([r.area for r in regions]))
         if options.relative_min_area * typical > min_area:
-            labels, regions = label_rooms(masks.free, min_area=options.relative_min_area * typical,
-                                          footprint=footprint)
+            labels, regions = drop_small_rooms(labels, regions, options.relative_min_area * typical)
     outside = masks.free & ~footprint
     lap("rooms")
     doors = find_doors(masks.door, masks.window, labels, outside)
@@ -81,13 +80,14 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     corridor_labels = set()
     door_widths = [d.width for d in doors if d.kind == "door"]
     min_width = 0.4 * float(np.median(door_widths)) if door_widths else 0.0  # people fit through doors
+    shapes = {}
     for r in regions:
         x, y, w, h = r.bbox
-        shape = region_shape(labels[y:y + h, x:x + w] == r.label)
-        if is_corridor(named[r.label][0], shape, door_count.get(r.label, 0),
+        shapes[r.label] = region_shape(labels[y:y + h, x:x + w] == r.label)
+        if is_corridor(named[r.label][0], shapes[r.label], door_count.get(r.label, 0),
                        min_elongation=options.min_elongation, min_doors=options.min_doors, min_width=min_width):
             corridor_labels.add(r.label)
-    merge_corridor_pieces(labels, regions, doors, named, corridor_labels)
+    merge_corridor_pieces(labels, regions, doors, named, corridor_labels, shapes=shapes)
     lap("corridors")
     fmap = FloorMap(int(classes.shape[1]), int(classes.shape[0]))
     ids = _space_nodes(fmap, regions, named, corridor_labels, options)
