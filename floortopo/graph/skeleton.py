@@ -131,22 +131,27 @@ def _trace(skel: np.ndarray):
 
 
 def _chain_ends(pts: np.ndarray, node_lab: np.ndarray, h: int, w: int) -> list[int]:
-    found = []
-    for y, x in pts:
-        for dy in (-1, 0, 1):
-            for dx in (-1, 0, 1):
-                yy, xx = y + dy, x + dx
-                if 0 <= yy < h and 0 <= xx < w and node_lab[yy, xx] and node_lab[yy, xx] not in found:
-                    found.append(int(node_lab[yy, xx]))
-    return found
+    """Node labels 8-adjacent to a chain's pixels, in the order the pixels (then their neighbours) meet them."""
+    offsets = np.array([(dy, dx) for dy in (-1, 0, 1) for dx in (-1, 0, 1)])
+    near = pts[:, None, :] + offsets[None]  # (pixel, neighbour, yx), pixel-major as a scan would go
+    near = near.reshape(-1, 2)
+    ok = (near[:, 0] >= 0) & (near[:, 0] < h) & (near[:, 1] >= 0) & (near[:, 1] < w)
+    found = node_lab[near[ok, 0], near[ok, 1]]
+    found = found[found > 0]
+    labels, first = np.unique(found, return_index=True)
+    return [int(v) for v in labels[np.argsort(first)]]
 
 
 def _order(pts: np.ndarray) -> list:
     """Walk a chain of 8-connected pixels from one end to the other."""
-    remaining = {tuple(p) for p in pts}
-    counts = {p: sum((p[0] + dy, p[1] + dx) in remaining for dy in (-1, 0, 1) for dx in (-1, 0, 1)
-                     if dy or dx) for p in remaining}
-    start = min(remaining, key=lambda p: (counts[p], p))
+    remaining = {(int(y), int(x)) for y, x in pts}
+    # start at an end: the pixel with the fewest chain neighbours (then the first in scan order)
+    local = np.zeros(tuple(np.ptp(pts, axis=0) + 3), np.int32)
+    at = pts - pts.min(axis=0) + 1
+    local[at[:, 0], at[:, 1]] = 1
+    counts = sum(local[at[:, 0] + dy, at[:, 1] + dx] for dy in (-1, 0, 1) for dx in (-1, 0, 1) if dy or dx)
+    first = np.lexsort((pts[:, 1], pts[:, 0], counts))[0]
+    start = (int(pts[first, 0]), int(pts[first, 1]))
     path = [start]
     remaining.discard(start)
     while remaining:
