@@ -313,9 +313,10 @@ def _run(walls: np.ndarray, rows: slice, x: int, step: int, n: int) -> int:
 
 
 def _swing_symbol(walls: np.ndarray, ink: np.ndarray, x: int, y: int, gw: int, gh: int) -> bool:
-    """Whether door leaves and arcs fill the square beside the gap on one side: thin ink under
-    every column of the gap, and in every row of the first half-width (a double door's leaves are
-    half as long). A corridor's mouth that looks like a junction is empty there."""
+    """Whether door leaves and arcs fill the square beside the gap on one side (an arc's radius
+    deep): thin ink under every column of the gap, and in every row of the first half-width, at the
+    gap or just past its ends (a double door's leaves are half as long). A corridor's mouth that
+    looks like a junction is empty there."""
     h, w = walls.shape
     cols = slice(x + 1, x + gw - 1)
     # by the gap, the leaf stands at a jamb or the arc leaves one: look a few px past the gap's ends
@@ -530,8 +531,8 @@ def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: 
     """Gaps along rows between collinear horizontal wall pieces, as wall-thick bands.
 
     Only horizontal pieces anchor the closing, so a vertical wall or an open door leaf standing
-    beside a gap cannot be bridged to, except by a door at a corner (below). ``runs_on``: walls and the doors already found in them
-    (see ``_junction``).
+    beside a gap cannot be bridged to, except by a door at a corner (below). ``runs_on``: walls and
+    the doors already found in them (see ``_junction``).
     """
     import cv2
 
@@ -572,7 +573,8 @@ def _gap_bands(gap: np.ndarray, walls: np.ndarray, ink: np.ndarray, thickness: f
     import cv2
 
     # a wall edge a pixel off straight leaves one-row slivers: keep only bands at least half a wall thick
-    gap = cv2.morphologyEx(gap.astype(np.uint8), cv2.MORPH_OPEN, np.ones((max(2, int(thickness * 0.5)), 1), np.uint8))
+    gap = cv2.morphologyEx(gap.astype(np.uint8), cv2.MORPH_OPEN,
+                           np.ones((max(2, int(thickness * 0.5)), 1), np.uint8))
     n, labels, stats, _ = cv2.connectedComponentsWithStats(gap, connectivity=4)
     doors = np.zeros(walls.shape, bool)
     windows = np.zeros(walls.shape, bool)
@@ -587,11 +589,11 @@ def _gap_bands(gap: np.ndarray, walls: np.ndarray, ink: np.ndarray, thickness: f
         right = walls[rows, x + gw:x + gw + 3].any(axis=1).mean() if x + gw < walls.shape[1] else 0
         if left < 0.5 or right < 0.5:
             continue
-        swing = _swing_symbol(walls, ink, x, y, gw, gh)
-        if by_corner and not (swing and max(_run(walls, rows, x, -1, 2 * gw), _run(walls, rows, x + gw, 1, 2 * gw))
-                              >= 1.5 * gw):
-            continue
-        if _junction(walls, x, y, gw, gh, thickness, runs_on=runs_on) and not swing:
+        if by_corner:
+            runs = max(_run(walls, rows, x, -1, 2 * gw), _run(walls, rows, x + gw, 1, 2 * gw))
+            if runs < 1.5 * gw or not _swing_symbol(walls, ink, x, y, gw, gh):
+                continue
+        elif _junction(walls, x, y, gw, gh, thickness, runs_on=runs_on) and not _swing_symbol(walls, ink, x, y, gw, gh):
             continue
         region = labels[y:y + gh, x:x + gw] == i
         inner = ink[y:y + gh, x + 2:max(x + 3, x + gw - 2)]
