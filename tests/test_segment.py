@@ -149,6 +149,20 @@ def test_classical_finds_a_double_door_as_wide_as_its_room_and_leaves_a_corridor
     assert not (out[mouth] == 2).any(), "the side corridor's mouth was closed as a door"
 
 
+def _frame(*, bottom: int) -> np.ndarray:
+    """300x400 ink: a building's 4-px outer walls from (20, 20) to (380, ``bottom``)."""
+    ink = np.zeros((300, 400), np.uint8)
+    ink[20:24, 20:380] = ink[bottom - 4:bottom, 20:380] = ink[20:bottom, 20:24] = ink[20:bottom, 376:380] = 1
+    return ink
+
+
+def _drawn(ink: np.ndarray) -> np.ndarray:
+    """The RGB plan: ``ink`` black on white."""
+    img = np.full((*ink.shape, 3), 255, np.uint8)
+    img[ink > 0] = 0
+    return img
+
+
 def _corner_door_plan():
     """Two rooms (4-px walls) beside an outer wall. The left room's door is at the corner where
     its side wall meets the outer wall: the leaf, drawn as thick as a wall, lies open along the outer
@@ -156,22 +170,12 @@ def _corner_door_plan():
     drawn beside the gap (a passage). Returns (image, door box, passage box)."""
     import cv2
 
-    img = np.full((300, 400, 3), 255, np.uint8)
-    ink = np.zeros((300, 400), np.uint8)
-    ink[20:24, 20:380] = ink[250:254, 20:380] = ink[20:254, 20:24] = ink[20:254, 376:380] = 1
+    ink = _frame(bottom=254)
     ink[20:211, 150:154] = ink[241:250, 150:154] = 1  # the side wall, a 30-px door gap, a 9-px jamb
     ink[241:248, 154:184] = 1  # the open leaf, 7 px thick, along the outer wall
     cv2.ellipse(ink, (153, 240), (30, 30), 0, 270, 360, 1, 1)  # its swing arc from the gap's top
     ink[20:212, 270:274] = 1  # a wall stopping 38 px short of the outer wall
-    img[ink > 0] = 0
-    return img, (slice(213, 239), slice(150, 154)), (slice(214, 248), slice(270, 274))
-
-
-def test_classical_finds_a_door_at_a_corner_whose_open_leaf_hides_its_jamb():
-    img, door, passage = _corner_door_plan()
-    out = create_segmenter("classical").segment(img)
-    assert (out[door] == 2).any(axis=1).mean() > 0.9, "the door by the corner was missed"
-    assert not (out[passage] == 2).any(), "a passage with no door drawn was closed as a door"
+    return _drawn(ink), (slice(213, 239), slice(150, 154)), (slice(214, 248), slice(270, 274))
 
 
 def _double_door_at_corners_plan():
@@ -180,23 +184,22 @@ def _double_door_at_corners_plan():
     one on the corridor's wall). Returns (image, door box, box between the leaves)."""
     import cv2
 
-    img = np.full((300, 400, 3), 255, np.uint8)
-    ink = np.zeros((300, 400), np.uint8)
-    ink[20:24, 20:380] = ink[276:280, 20:380] = ink[20:280, 20:24] = ink[20:280, 376:380] = 1
+    ink = _frame(bottom=280)
     ink[20:150, 150:154] = 1  # the side wall, down to the gap
     ink[224:228, 20:380] = 1  # the corridor's wall
     ink[146:152, 118:150] = ink[218:226, 118:150] = 1  # the open leaves
     cv2.ellipse(ink, (152, 150), (34, 34), 0, 90, 180, 1, 1)
     cv2.ellipse(ink, (152, 218), (34, 34), 0, 180, 270, 1, 1)
-    img[ink > 0] = 0
-    return img, (slice(152, 216), slice(150, 154)), (slice(156, 212), slice(120, 146))
+    return _drawn(ink), (slice(152, 216), slice(150, 154)), (slice(156, 212), slice(120, 146))
 
 
-def test_classical_finds_a_double_door_whose_leaves_lie_open_along_the_walls_at_both_ends():
-    img, door, between = _double_door_at_corners_plan()
+@pytest.mark.parametrize("plan", [_corner_door_plan, _double_door_at_corners_plan],
+                         ids=["door-at-a-corner", "double-door-leaves-open-along-the-walls"])
+def test_classical_finds_doors_whose_open_leaves_hide_a_jamb_and_closes_nothing_else(plan):
+    img, door, empty = plan()
     out = create_segmenter("classical").segment(img)
-    assert (out[door] == 2).any(axis=1).mean() > 0.9, "the double door was missed"
-    assert not (out[between] == 2).any(), "the space between the open leaves was taken for a door"
+    assert (out[door] == 2).any(axis=1).mean() > 0.9, "the door was missed"
+    assert not (out[empty] == 2).any(), "a space with no door drawn across it was closed as a door"
 
 
 def _corridor_rooms(t: int, *, top: int) -> np.ndarray:
