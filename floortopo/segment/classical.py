@@ -510,14 +510,15 @@ def _offset_halves(run: np.ndarray) -> bool:
 def bridge_gaps(walls: np.ndarray, ink: np.ndarray, thickness: float, *, max_gap: float):
     """Door and window bands across gaps between collinear wall ends (horizontal and vertical walls)."""
     found = {axis: np.zeros(walls.shape, bool) for axis in (1, 0)}
+    flips = {1: lambda a: a, 0: np.transpose}  # gaps along x (horizontal walls), then along y
+    candidates = {axis: _gap_candidates(flip(walls), thickness, max_gap) for axis, flip in flips.items()}
     # twice: the second pass knows the other axis's doors, so a corridor wall with a door by its
     # corner still runs on past a junction (see _junction)
     for _ in range(2):
         doors = np.zeros(walls.shape, bool)
         windows = np.zeros(walls.shape, bool)
-        for axis in (1, 0):  # gaps along x (horizontal walls), then along y
-            flip = (lambda a: a) if axis == 1 else np.transpose
-            d, win = _bridge_rows(flip(walls), flip(ink), thickness, max_gap,
+        for axis, flip in flips.items():
+            d, win = _bridge_rows(flip(walls), flip(ink), thickness, max_gap, candidates[axis],
                                   runs_on=flip(walls | found[1 - axis]))
             d, win = flip(d), flip(win)
             found[axis] = d
@@ -526,13 +527,11 @@ def bridge_gaps(walls: np.ndarray, ink: np.ndarray, thickness: float, *, max_gap
     return doors & ~walls, windows & ~walls
 
 
-def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: float, *,
-                 runs_on: np.ndarray | None = None):
-    """Gaps along rows between collinear horizontal wall pieces, as wall-thick bands.
+def _gap_candidates(walls: np.ndarray, thickness: float, max_gap: float) -> tuple[np.ndarray, np.ndarray]:
+    """Candidate gap pixels along rows: (between collinear horizontal wall pieces, by a corner).
 
     Only horizontal pieces anchor the closing, so a vertical wall or an open door leaf standing
-    beside a gap cannot be bridged to, except by a door at a corner (below). ``runs_on``: walls and
-    the doors already found in them (see ``_junction``).
+    beside a gap cannot be bridged to, except by a door at a corner (the second mask).
     """
     import cv2
 
@@ -546,13 +545,23 @@ def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: 
     # anchors may stand a junction's width beyond the gap (the stem of a T was removed above)
     length = int(max_gap + 2 * thickness) | 1
     closed = _closed_rows(horizontal, length)
-    doors, windows = _gap_bands(closed & ~walls, walls, ink, thickness, max_gap, runs_on=runs_on)
     # a door by a corner: an open leaf as thick as the wall, lying along the crossing wall, can hide the
     # short jamb between them, leaving the gap no horizontal anchor on that side; the crossing wall
-    # anchors it then, where a door's swing symbol stands beside the gap; only in rows of a horizontal
-    # piece, so that the space between two leaves lying open along crossing walls is not a candidate
+    # anchors it then (where a door's swing symbol stands beside the gap, see _gap_bands); only in rows
+    # of a horizontal piece, so that the space between two leaves lying open along crossing walls is not
+    # a candidate
     in_line = cv2.dilate(horizontal, np.ones((1, 2 * length + 1), np.uint8)) > 0
     by_corner = _closed_rows(w8, length) & ~walls & ~closed & in_line
+    return closed & ~walls, by_corner
+
+
+def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: float, candidates: tuple, *,
+                 runs_on: np.ndarray | None = None):
+    """Gaps along rows between collinear horizontal wall pieces, as wall-thick bands, from the
+    ``candidates`` of :func:`_gap_candidates`. ``runs_on``: walls and the doors already found in them
+    (see ``_junction``)."""
+    between, by_corner = candidates
+    doors, windows = _gap_bands(between, walls, ink, thickness, max_gap, runs_on=runs_on)
     d, _ = _gap_bands(by_corner, walls, ink, thickness, max_gap, runs_on=runs_on, by_corner=True)
     return doors | d, windows
 
