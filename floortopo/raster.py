@@ -2,7 +2,38 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
+
+
+@dataclass(frozen=True)
+class Parts:
+    """The 8-connected pieces of a mask, numbered 1..n in OpenCV's scan order, with their
+    ``cv2.connectedComponentsWithStats`` rows (row 0, the background's, is not kept up to date)."""
+
+    labels: np.ndarray  # (H, W) int32, 0 = not in the mask
+    stats: np.ndarray  # (n + 1, 5): x, y, w, h, area
+    centroids: np.ndarray  # (n + 1, 2): x, y
+
+    @property
+    def count(self) -> int:
+        return len(self.stats) - 1
+
+
+def label_parts(mask: np.ndarray, min_area: float = 0.0) -> Parts:
+    """The 8-connected pieces of ``mask`` of at least ``min_area`` pixels; the others are dropped and
+    the rest numbered as a labelling of the mask without them would number them."""
+    import cv2
+
+    n, labels, stats, cents = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
+    keep = stats[:, cv2.CC_STAT_AREA] >= min_area
+    keep[0] = True
+    if keep.all():
+        return Parts(labels, stats, cents)
+    new_ids = np.zeros(n, np.int32)
+    new_ids[keep] = np.arange(keep.sum())
+    return Parts(new_ids[labels], stats[keep], cents[keep])
 
 
 def drop_small(mask: np.ndarray, min_area: float) -> np.ndarray:
@@ -24,6 +55,15 @@ def fill_small_holes(mask: np.ndarray, max_area: float) -> np.ndarray:
     fill = stats[:, cv2.CC_STAT_AREA] <= max_area
     fill[0] = False  # label 0: the mask itself
     return mask | fill[labels]
+
+
+def has_holes(mask: np.ndarray) -> bool:
+    """Whether some 4-connected piece of the rest lies inside ``mask``, touching no border."""
+    import cv2
+
+    # contours see the mask 8-connected and the rest 4-connected: a hole is an inner contour
+    _, hierarchy = cv2.findContours(np.asarray(mask, np.uint8), cv2.RETR_CCOMP, cv2.CHAIN_APPROX_SIMPLE)
+    return hierarchy is not None and bool((hierarchy[0, :, 3] >= 0).any())
 
 
 def border_labels(labels: np.ndarray, n: int) -> np.ndarray:

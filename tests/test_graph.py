@@ -322,6 +322,62 @@ def test_fill_small_holes_matches_skimage_remove_small_holes_on_random_masks():
         assert np.array_equal(fill_small_holes(mask, size), remove_small_holes(mask, max_size=size))
 
 
+def test_has_holes_finds_exactly_the_pieces_of_the_rest_that_touch_no_border():
+    from skimage.measure import label
+
+    from floortopo.raster import border_labels, has_holes
+
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        mask = rng.random((12, 15)) < rng.uniform(0.4, 0.95)
+        rest = label(~mask, connectivity=1)
+        inside = ~border_labels(rest, rest.max() + 1)
+        inside[0] = False
+        assert has_holes(mask) == bool(inside.any())
+
+
+def test_region_shape_without_holes_measures_what_filling_them_measures():
+    import cv2
+
+    from floortopo.raster import fill_small_holes
+
+    rng = np.random.default_rng(2)
+    for _ in range(30):
+        mask = np.zeros((60, 80), bool)
+        mask[10:50, 5:75] = True  # a room, sometimes L-shaped, with notches at its edge or holes
+        if rng.random() < 0.4:
+            mask[10:35, 5:45] = False
+        for _ in range(int(rng.integers(0, 6))):
+            y, x = rng.integers(0, 55), rng.integers(0, 75)
+            mask[y:y + int(rng.integers(2, 8)), x:x + int(rng.integers(2, 8))] = False
+        ys, xs = np.nonzero(mask)
+        crop = mask[ys.min():ys.max() + 1, xs.min():xs.max() + 1]
+        framed = np.pad(crop, 1)
+        m = fill_small_holes(framed, int(0.25 * crop.sum())).astype(np.uint8)
+        dist = cv2.distanceTransform(np.pad(m, 1), cv2.DIST_L2, 5)
+        ridge = dist[(dist > 0) & (dist >= cv2.dilate(dist, np.ones((3, 3), np.uint8)) - 1e-3)]
+        assert region_shape(crop).width == float(2 * np.median(ridge))
+
+
+def test_label_parts_numbers_the_kept_pieces_as_labelling_them_alone_would():
+    import cv2
+
+    from floortopo.raster import label_parts
+
+    rng = np.random.default_rng(3)
+    for _ in range(30):
+        mask = rng.random((50, 60)) < rng.uniform(0.05, 0.4)
+        min_area = int(rng.integers(1, 8))
+        parts = label_parts(mask, min_area)
+        alone = parts.labels > 0
+        n, labels, stats, cents = cv2.connectedComponentsWithStats(alone.astype(np.uint8), connectivity=8)
+        assert parts.count == n - 1 and np.array_equal(parts.labels, labels)
+        assert np.array_equal(parts.stats[1:], stats[1:]) and np.allclose(parts.centroids[1:], cents[1:])
+        assert (stats[1:, cv2.CC_STAT_AREA] >= min_area).all()
+        dropped = mask & ~alone
+        assert not dropped.any() or label_parts(dropped).stats[1:, cv2.CC_STAT_AREA].max() < min_area
+
+
 def test_drop_small_rooms_gives_what_label_rooms_gives_for_the_larger_area():
     from floortopo.graph.rooms import drop_small_rooms
 

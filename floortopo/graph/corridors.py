@@ -17,15 +17,23 @@ class Shape:
 
 def region_shape(region_mask: np.ndarray, *, hole_fraction: float = 0.25) -> Shape:
     """Width and elongation of a space, with holes under ``hole_fraction`` of its area filled first:
-    furniture drawn in a room would make it measure as a ring of narrow passages."""
+    furniture drawn in a room would make it measure as a ring of narrow passages. The space is
+    framed by one pixel first, so what it leaves of its box at the edge counts as one more hole (a
+    nearly rectangular space measures as its box, with its doorways' pockets)."""
     import cv2
 
-    from ..raster import fill_small_holes
+    from ..raster import fill_small_holes, has_holes
 
     area = float(region_mask.sum())
     if area == 0:
         return Shape(0.0, 0.0)
-    m = fill_small_holes(region_mask.astype(bool), int(hole_fraction * area)).astype(np.uint8)
+    framed = np.pad(region_mask.astype(bool), 1)
+    max_hole = int(hole_fraction * area)
+    if has_holes(framed):
+        m = fill_small_holes(framed, max_hole)
+    else:  # the rest is one piece, the frame's: no labelling needed to measure it
+        m = np.ones_like(framed) if framed.size - area <= max_hole else framed
+    m = m.astype(np.uint8)
     area = float(m.sum())
     dist = cv2.distanceTransform(np.pad(m, 1), cv2.DIST_L2, 5)
     ridge = dist[(dist > 0) & (dist >= cv2.dilate(dist, np.ones((3, 3), np.uint8)) - 1e-3)]

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..raster import Parts, label_parts
+
 
 @dataclass
 class DoorRegion:
@@ -30,9 +32,12 @@ def add_door_node(fmap, door: DoorRegion, room_id, *, opening_type: str | None =
     return nid
 
 
-def find_doors(door: np.ndarray, window: np.ndarray, rooms: np.ndarray, outside: np.ndarray, *,
+def find_doors(door, window, rooms: np.ndarray, outside: np.ndarray, *,
                ring: int = 2, min_contact: int = 2) -> list[DoorRegion]:
     """Each opening region's boundary pixels look up the room labels next to it.
+
+    ``door`` and ``window`` are (H, W) bool masks, or their :class:`~floortopo.raster.Parts` when
+    they are labelled already (as :func:`~floortopo.graph.masks.denoise` returns them).
 
     A region touching two rooms is a door between the two with most contact; one touching a
     room and the outside is an exterior opening (window if segmented as one, else entrance).
@@ -44,8 +49,9 @@ def find_doors(door: np.ndarray, window: np.ndarray, rooms: np.ndarray, outside:
     out = []
     kernel = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
     for mask, is_window in ((door, False), (window, True)):
-        n, labels, stats, cents = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
-        for i in range(1, n):
+        parts = mask if isinstance(mask, Parts) else label_parts(mask)
+        labels, stats, cents = parts.labels, parts.stats, parts.centroids
+        for i in range(1, parts.count + 1):
             x, y, w, h, _ = stats[i]
             pad = ring + 1
             y0, x0 = max(0, y - pad), max(0, x - pad)

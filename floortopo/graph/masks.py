@@ -8,7 +8,7 @@ import numpy as np
 
 from ..classes import DOOR, WALL, WINDOW
 from ..errors import InvalidImageError
-from ..raster import drop_small
+from ..raster import Parts, label_parts
 
 
 @dataclass(frozen=True)
@@ -18,6 +18,8 @@ class Masks:
     window: np.ndarray  # (H, W) bool, openings a segmenter called windows
     free: np.ndarray  # (H, W) bool, neither wall nor opening
     thickness: float  # measured wall thickness, px
+    door_parts: Parts  # the door and window regions, labelled (find_doors takes them as they are)
+    window_parts: Parts
 
 
 def check_class_map(classes) -> np.ndarray:
@@ -64,9 +66,9 @@ def denoise(classes, *, close_fraction: float = 0.5, min_door_fraction: float = 
     sealed = cv2.morphologyEx(barrier.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((k, k), np.uint8)) > 0
     wall = wall | (sealed & ~barrier)
     min_area = (min_door_fraction * t) ** 2
-    door = drop_small(door, min_area)
-    window = drop_small(window, min_area)
+    door_parts, window_parts = label_parts(door, min_area), label_parts(window, min_area)
+    door, window = door_parts.labels > 0, window_parts.labels > 0
     free = ~(wall | door | window)
-    return Masks(wall, door, window, free, t)
+    return Masks(wall, door, window, free, t, door_parts, window_parts)
 
 

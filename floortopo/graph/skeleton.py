@@ -51,10 +51,11 @@ def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle
     if not mask.any():
         return SkeletonGraph()
     ys, xs = np.nonzero(mask)
-    # a one-pixel frame of background, so the distance transform always has a wall to measure to
-    crop = np.pad(mask[ys.min():ys.max() + 1, xs.min():xs.max() + 1], 1)
-    y0, x0 = ys.min() - 1, xs.min() - 1
+    crop = mask[ys.min():ys.max() + 1, xs.min():xs.max() + 1]
     w = float(width) if width else corridor_width(crop)
+    # a one-pixel frame of background, so the distance transform always has a wall to measure to
+    crop = np.pad(crop, 1)
+    y0, x0 = ys.min() - 1, xs.min() - 1
     # wide corridors (large scans) are traced at a scale where they are ~16 px wide: the skeleton's
     # cost grows with pixels, its answer is only needed to a fraction of the width
     f = max(1, int(w // 16))
@@ -74,7 +75,7 @@ def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle
     _join_straight(graph, corner_angle, w / f)
     graph.width = w
     graph.nodes = [(x * f + x0, y * f + y0) for x, y in graph.nodes]
-    graph.edges = [(a, b, length * f, [[px * f + x0, py * f + y0] for px, py in poly])
+    graph.edges = [(a, b, length * f, (np.asarray(poly, float) * f + [x0, y0]).tolist())
                    for a, b, length, poly in graph.edges]
     return graph
 
@@ -110,21 +111,20 @@ def _trace(skel: np.ndarray):
         if len(ends) == 0:  # a closed ring with no junction: anchor it on one of its pixels
             nodes.append((float(path[0][1]), float(path[0][0])))
             k = len(nodes) - 1
-            edges.append((k, k, _length(path), [[p[1], p[0]] for p in path]))
+            edges.append((k, k, _polyline_length(path[:, ::-1]), path[:, ::-1].tolist()))
             continue
         a = ends[0] - 1
         b = ends[-1] - 1 if len(ends) > 1 else a
         if len(ends) > 1:  # orient the path from node a to node b
             if np.hypot(*(np.array(nodes[a])[::-1] - path[0])) > np.hypot(*(np.array(nodes[a])[::-1] - path[-1])):
                 path = path[::-1]
-        poly = [list(nodes[a])] + [[float(p[1]), float(p[0])] for p in path] + [list(nodes[b])]
+        poly = [list(nodes[a])] + path[:, ::-1].tolist() + [list(nodes[b])]
         edges.append((a, b, _polyline_length(poly), poly))
     # node clusters touching each other directly, with no chain between
     grown = cv2.dilate(node_lab.astype(np.float32), np.ones((3, 3), np.uint8)).astype(np.int32)
-    touching = {(int(a), int(b)) for a, b in zip(node_lab[(grown != node_lab) & (node_lab > 0)],
-                                                 grown[(grown != node_lab) & (node_lab > 0)]) if b > 0}
-    for a, b in sorted(touching):
-        if a < b:
+    rim = (grown != node_lab) & (node_lab > 0)
+    for a, b in np.unique(np.stack([node_lab[rim], grown[rim]], axis=1), axis=0).tolist():
+        if 0 < a < b:
             i, j = a - 1, b - 1
             edges.append((i, j, float(np.hypot(*np.subtract(nodes[i], nodes[j]))), [list(nodes[i]), list(nodes[j])]))
     return nodes, edges
@@ -142,31 +142,28 @@ def _chain_ends(pts: np.ndarray, node_lab: np.ndarray, h: int, w: int) -> list[i
     return [int(v) for v in labels[np.argsort(first)]]
 
 
-def _order(pts: np.ndarray) -> list:
-    """Walk a chain of 8-connected pixels from one end to the other."""
-    remaining = {(int(y), int(x)) for y, x in pts}
-    # start at an end: the pixel with the fewest chain neighbours (then the first in scan order)
+# the walk's order of preference among a pixel's neighbours: the four sides first, then the corners
+_STEPS = ((-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1))
+
+
+def _order(pts: np.ndarray) -> np.ndarray:
+    """Walk a chain of 8-connected pixels from one end to the other: (N, 2) float rows of (y, x)."""
     local = np.zeros(tuple(np.ptp(pts, axis=0) + 3), np.int32)
     at = pts - pts.min(axis=0) + 1
-    local[at[:, 0], at[:, 1]] = 1
-    counts = sum(local[at[:, 0] + dy, at[:, 1] + dx] for dy in (-1, 0, 1) for dx in (-1, 0, 1) if dy or dx)
-    first = np.lexsort((pts[:, 1], pts[:, 0], counts))[0]
-    start = (int(pts[first, 0]), int(pts[first, 1]))
-    path = [start]
-    remaining.discard(start)
-    while remaining:
-        y, x = path[-1]
-        nxt = [(y + dy, x + dx) for dy, dx in ((-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1))
-               if (y + dy, x + dx) in remaining]
-        if not nxt:
+    local[at[:, 0], at[:, 1]] = np.arange(1, len(pts) + 1)
+    near = np.stack([local[at[:, 0] + dy, at[:, 1] + dx] for dy, dx in _STEPS], axis=1)  # index + 1, 0: none
+    # start at an end: the pixel with the fewest chain neighbours (then the first in scan order)
+    first = int(np.lexsort((pts[:, 1], pts[:, 0], (near > 0).sum(axis=1)))[0])
+    seen = [True] + [False] * len(pts)
+    seen[first + 1] = True
+    path, near = [first], near.tolist()
+    while True:
+        nxt = next((j for j in near[path[-1]] if not seen[j]), None)
+        if nxt is None:
             break
-        path.append(nxt[0])
-        remaining.discard(nxt[0])
-    return [np.array(p, float) for p in path]
-
-
-def _length(path) -> float:
-    return _polyline_length([[p[1], p[0]] for p in path])
+        seen[nxt] = True
+        path.append(nxt - 1)
+    return pts[path].astype(float)
 
 
 def _polyline_length(poly) -> float:

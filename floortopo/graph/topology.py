@@ -61,7 +61,7 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
             labels, regions = drop_small_rooms(labels, regions, options.relative_min_area * typical)
     outside = masks.free & ~footprint
     lap("rooms")
-    doors = find_doors(masks.door, masks.window, labels, outside)
+    doors = find_doors(masks.door_parts, masks.window_parts, labels, outside)
     for d in doors:
         if d.kind == "stray":  # free space again, so a corridor's skeleton runs on through it
             y0, x0, crop = d.pixels
@@ -95,9 +95,11 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     for label in sorted(corridor_labels):
         r = next(r for r in regions if r.label == label)
         x, y, w, h = r.bbox
-        g = corridor_graph(labels[y:y + h, x:x + w] == label, corner_angle=options.corner_angle)
+        mask = labels[y:y + h, x:x + w] == label
+        width = (shapes[label] if label in shapes else region_shape(mask)).width
+        g = corridor_graph(mask, width=width, corner_angle=options.corner_angle)
         g.nodes = [(px + x, py + y) for px, py in g.nodes]
-        g.edges = [(a, b, length, [[px + x, py + y] for px, py in poly]) for a, b, length, poly in g.edges]
+        g.edges = [(a, b, length, (np.asarray(poly, float) + [x, y]).tolist()) for a, b, length, poly in g.edges]
         graphs[label] = g
     lap("intersections")
     inter_ids = _intersection_nodes(fmap, graphs)
@@ -139,6 +141,7 @@ def _intersection_nodes(fmap, graphs) -> dict:
 
 
 def _door_nodes(fmap, doors, ids, corridor_labels, graphs, inter_ids) -> None:
+    chains = {label: _chain_points(g) for label, g in graphs.items()}
     for d in doors:
         nid = add_door_node(fmap, d, ids.__getitem__)
         if d.kind != "door":
@@ -148,20 +151,25 @@ def _door_nodes(fmap, doors, ids, corridor_labels, graphs, inter_ids) -> None:
             if space["kind"] == "room":
                 fmap.add_edge(ids[r], nid, "indoor", float(np.hypot(space["x"] - d.centre[0], space["y"] - d.centre[1])))
             elif r in graphs:
-                for end in _nearest_intersections(graphs[r], d.centre):
+                for end in _nearest_intersections(graphs[r], chains[r], d.centre):
                     ex, ey = graphs[r].nodes[end]
                     fmap.add_edge(nid, inter_ids[(r, end)], "branch", float(np.hypot(ex - d.centre[0], ey - d.centre[1])))
 
 
-def _nearest_intersections(g, point) -> list[int]:
-    """The two ends of the corridor chain nearest the door (one if the corridor has one node)."""
+def _chain_points(g):
+    """All of a corridor graph's edge polylines as one (N, 2) array, with each point's edge index."""
+    if not g.edges:
+        return None
+    points = np.concatenate([np.asarray(e[3], float).reshape(-1, 2) for e in g.edges])
+    edge_of = np.repeat(np.arange(len(g.edges)), [len(e[3]) for e in g.edges])
+    return points, edge_of
+
+
+def _nearest_intersections(g, chains, point) -> list[int]:
+    """The two ends of the corridor chain nearest the door (one if the corridor has one node);
+    ``chains`` is :func:`_chain_points` of ``g``."""
     if not g.edges:
         return [int(np.argmin([np.hypot(x - point[0], y - point[1]) for x, y in g.nodes]))] if g.nodes else []
-    p = np.asarray(point, float)
-
-    def dist(edge):
-        poly = np.asarray(edge[3], float)
-        return float(np.min(np.hypot(*(poly - p).T)))
-
-    a, b, _, _ = min(g.edges, key=dist)
+    points, edge_of = chains
+    a, b, _, _ = g.edges[edge_of[np.argmin(np.hypot(*(points - np.asarray(point, float)).T))]]
     return [a] if a == b else [a, b]
