@@ -38,12 +38,7 @@ def label_parts(mask: np.ndarray, min_area: float = 0.0) -> Parts:
 
 def drop_small(mask: np.ndarray, min_area: float) -> np.ndarray:
     """``mask`` without its 8-connected pieces smaller than ``min_area`` pixels."""
-    import cv2
-
-    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
-    keep = stats[:, cv2.CC_STAT_AREA] >= min_area
-    keep[0] = False
-    return keep[labels]
+    return label_parts(mask, min_area).labels > 0
 
 
 def fill_small_holes(mask: np.ndarray, max_area: float) -> np.ndarray:
