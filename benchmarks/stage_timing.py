@@ -1,10 +1,11 @@
 """Per-stage time and peak memory of the pipeline on plans from 0.25 to 16 megapixels.
 
-    python benchmarks/stage_timing.py [--sizes 0.25,1,4,16] [--segmenter classical]
+    python benchmarks/stage_timing.py [--sizes 0.25,1,4,16] [--segmenter classical] [--repeats 5]
 
 Each size runs in a fresh process (so peak RSS is that run's): a synthetic hospital plan is scaled
-to the size, segmented, then mapped (OCR off: it is timed by the OCR benchmark of its own). The
-graph stages' target is <= 100 ms per megapixel on 2 cores, growing linearly.
+to the size, segmented, then mapped (OCR off: it is timed by the OCR benchmark of its own), ``repeats``
+times; each stage's time is its median over the runs (one run varies by a third on a busy machine).
+The graph stages' target is <= 100 ms per megapixel on 2 cores, growing linearly.
 Writes benchmarks/results/stage_timing.md.
 """
 
@@ -24,19 +25,22 @@ import json, resource, sys, time
 import cv2, numpy as np
 from floortopo.pipeline import Pipeline
 from floortopo.synth import generate_plan
-mp, segmenter = float(sys.argv[1]), sys.argv[2]
+mp, segmenter, repeats = float(sys.argv[1]), sys.argv[2], int(sys.argv[3])
 plan = generate_plan("hospital", seed=4242)
 h, w = plan.mask.shape
 scale = (mp * 1e6 / (h * w)) ** 0.5
 image = cv2.resize(plan.image, (int(w * scale), int(h * scale)), interpolation=cv2.INTER_LINEAR)
 pipe = Pipeline.from_config(segmenter=segmenter, ocr="none")
 pipe.run(cv2.resize(plan.image, (w // 2, h // 2)))  # imports and first-call costs out of the way
-t0 = time.perf_counter()
-result = pipe.run(image)
-total = time.perf_counter() - t0
+runs = []
+for _ in range(repeats):
+    t0 = time.perf_counter()
+    result = pipe.run(image)
+    runs.append({**result.timings, "total": time.perf_counter() - t0})
+median = {k: float(np.median([r[k] for r in runs])) for k in runs[0]}
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-print(json.dumps({"mp": image.shape[0] * image.shape[1] / 1e6, "total": total, "peak_mib": peak,
-                  **result.timings, "room_nodes": len(result.map.nodes_of("room"))}))
+print(json.dumps({"mp": image.shape[0] * image.shape[1] / 1e6, "peak_mib": peak, **median,
+                  "room_nodes": len(result.map.nodes_of("room"))}))
 """
 
 
@@ -44,10 +48,11 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--sizes", default="0.25,1,4,16")
     ap.add_argument("--segmenter", default="classical")
+    ap.add_argument("--repeats", type=int, default=5, help="runs per size; stage times are their medians")
     args = ap.parse_args()
     rows = []
     for mp in args.sizes.split(","):
-        out = subprocess.run([sys.executable, "-c", CHILD, mp, args.segmenter], capture_output=True, text=True)
+        out = subprocess.run([sys.executable, "-c", CHILD, mp, args.segmenter, str(args.repeats)], capture_output=True, text=True)
         if out.returncode != 0:
             raise SystemExit(out.stderr)
         row = json.loads(out.stdout.strip().splitlines()[-1])
@@ -56,8 +61,9 @@ def main() -> None:
         print(f"{row['mp']:.2f} MP: segment {row['segment']:.2f} s, graph {row['graph']:.2f} s "
               f"({row['graph'] / row['mp'] * 1000:.0f} ms/MP), peak {row['peak_mib']:.0f} MiB")
     lines = ["# Per-stage time and peak memory", "",
-             f"`python benchmarks/stage_timing.py --sizes {args.sizes} --segmenter {args.segmenter}`; one fresh "
-             "process per size, 2-core machine, OCR off. Times in ms; graph = sum of the graph stages.", "",
+             f"`python benchmarks/stage_timing.py --sizes {args.sizes} --segmenter {args.segmenter} "
+             f"--repeats {args.repeats}`; one fresh process per size, 2-core machine, OCR off. Times in ms, "
+             f"each the median of {args.repeats} runs; graph = sum of the graph stages.", "",
              "| MP | segment | " + " | ".join(GRAPH_STAGES) + " | graph | graph ms/MP | peak RSS MiB | room nodes |",
              "|---" * (len(GRAPH_STAGES) + 6) + "|"]
     for r in rows:
