@@ -61,6 +61,15 @@ def has_holes(mask: np.ndarray) -> bool:
     return hierarchy is not None and bool((hierarchy[0, :, 3] >= 0).any())
 
 
+def framed(image: np.ndarray, width: int = 1) -> np.ndarray:
+    """``image`` inside a frame of zeros ``width`` px wide: ``np.pad``'s answer, in a fraction of its
+    time (it costs tens of microseconds a call, and the graph stages frame every region)."""
+    h, w = image.shape[:2]
+    out = np.zeros((h + 2 * width, w + 2 * width) + image.shape[2:], image.dtype)
+    out[width:width + h, width:width + w] = image
+    return out
+
+
 def border_labels(labels: np.ndarray, n: int) -> np.ndarray:
     """(n,) bool: which labels touch the image border."""
     touches = np.zeros(n, bool)

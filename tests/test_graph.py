@@ -322,6 +322,25 @@ def test_fill_small_holes_matches_skimage_remove_small_holes_on_random_masks():
         assert np.array_equal(fill_small_holes(mask, size), remove_small_holes(mask, max_size=size))
 
 
+@pytest.mark.parametrize("path", [
+    [(5, x) for x in range(2, 29)] + [(y, 29) for y in range(6, 20)],  # an L, cut at its corner
+    [(5, x) for x in range(2, 30)] + [(y, 29) for y in range(6, 20)],  # an L with its corner pixel
+    [(2 + k // 2, 3 + (k + 1) // 2) for k in range(40)],  # a staircase of side steps
+    [(2 + k, 3 + k) for k in range(20)],  # a diagonal
+    [(10, 3), (10, 4), (9, 5), (8, 5), (7, 6), (7, 7), (8, 8), (9, 8), (10, 9), (11, 10)],  # a wave
+    [(3, 3), (3, 4), (3, 5), (4, 6), (5, 6), (6, 5), (6, 4), (6, 3), (5, 2), (4, 2)],  # a ring: no end
+])
+def test_chain_walk_visits_every_pixel_once_stepping_to_a_neighbour_from_an_end(path):
+    from floortopo.graph.skeleton import _order
+
+    pts = np.array(path)
+    order = _order(pts[np.random.default_rng(0).permutation(len(pts))]).astype(int)
+    assert sorted(map(tuple, order)) == sorted(path)
+    assert (np.abs(np.diff(order, axis=0)).max(axis=1) == 1).all()
+    ring = len(path) == 10 and path[0] == (3, 3)
+    assert tuple(order[0]) == (min(path) if ring else path[0] if path[0] < path[-1] else path[-1])
+
+
 def test_has_holes_finds_exactly_the_pieces_of_the_rest_that_touch_no_border():
     from skimage.measure import label
 
@@ -378,14 +397,11 @@ def test_label_parts_numbers_the_kept_pieces_as_labelling_them_alone_would():
         assert not dropped.any() or label_parts(dropped).stats[1:, cv2.CC_STAT_AREA].max() < min_area
 
 
-def test_drop_small_rooms_gives_what_label_rooms_gives_for_the_larger_area():
-    from floortopo.graph.rooms import drop_small_rooms
-
+def test_label_rooms_drops_rooms_far_smaller_than_the_median_as_a_larger_min_area_would():
     free = np.zeros((120, 200), bool)
     for x0, x1, y0, y1 in ((10, 60, 10, 60), (70, 80, 10, 20), (90, 190, 10, 110), (10, 30, 70, 90)):
-        free[y0:y1, x0:x1] = True  # rooms of 2500, 100, 10000 and 400 px
-    labels, regions = label_rooms(free, min_area=50)
-    got_labels, got = drop_small_rooms(labels, regions, 450)
+        free[y0:y1, x0:x1] = True  # rooms of 2500, 100, 10000 and 400 px: median 1450
+    got_labels, got = label_rooms(free, min_area=50, relative_min_area=0.3)
     want_labels, want = label_rooms(free, min_area=450)
     assert [r.area for r in want] == [2500, 10000]
     assert got == want and np.array_equal(got_labels, want_labels)

@@ -22,20 +22,20 @@ def region_shape(region_mask: np.ndarray, *, hole_fraction: float = 0.25) -> Sha
     nearly rectangular space measures as its box, with its doorways' pockets)."""
     import cv2
 
-    from ..raster import fill_small_holes, has_holes
+    from ..raster import fill_small_holes, framed, has_holes
 
     area = float(region_mask.sum())
     if area == 0:
         return Shape(0.0, 0.0)
-    framed = np.pad(region_mask.astype(bool), 1)
+    box = framed(region_mask.astype(bool))
     max_hole = int(hole_fraction * area)
-    if has_holes(framed):
-        m = fill_small_holes(framed, max_hole)
+    if has_holes(box):
+        m = fill_small_holes(box, max_hole)
     else:  # the rest is one piece, the frame's: no labelling needed to measure it
-        m = np.ones_like(framed) if framed.size - area <= max_hole else framed
+        m = np.ones_like(box) if box.size - area <= max_hole else box
     m = m.astype(np.uint8)
     area = float(m.sum())
-    dist = cv2.distanceTransform(np.pad(m, 1), cv2.DIST_L2, 5)
+    dist = cv2.distanceTransform(framed(m), cv2.DIST_L2, 5)
     ridge = dist[(dist > 0) & (dist >= cv2.dilate(dist, np.ones((3, 3), np.uint8)) - 1e-3)]
     width = float(2 * np.median(ridge)) if ridge.size else 1.0
     return Shape(width, area / width / width)

@@ -59,7 +59,9 @@ def find_doors(door, window, rooms: np.ndarray, outside: np.ndarray, *,
             grown = cv2.dilate(region.astype(np.uint8), kernel, iterations=ring) > 0
             edge = grown & ~region
             touched = rooms[y0:y + h + pad, x0:x + w + pad][edge]
-            ids, counts = np.unique(touched[touched > 0], return_counts=True)
+            counts = np.bincount(touched)
+            ids = np.flatnonzero(counts[1:]) + 1  # the rooms touched, ascending, and their contact
+            counts = counts[ids]
             ids = ids[counts >= min_contact][np.argsort(-counts[counts >= min_contact])]
             outdoors = outside[y0:y + h + pad, x0:x + w + pad][edge].sum() >= min_contact
             pts = np.argwhere(region)[:, ::-1].astype(np.float32)

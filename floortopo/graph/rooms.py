@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..raster import border_labels
+from ..raster import border_labels, framed
 
 
 @dataclass
@@ -36,16 +36,18 @@ def building_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
     r = max(1, radius // f)
     k = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1,) * 2)
     pad = r + 2
-    closed = cv2.morphologyEx(np.pad(small.astype(np.uint8), pad), cv2.MORPH_CLOSE, k)[pad:-pad, pad:-pad]
+    closed = cv2.morphologyEx(framed(small.astype(np.uint8), pad), cv2.MORPH_CLOSE, k)[pad:-pad, pad:-pad]
     inside = (~exterior_mask(closed == 0)).astype(np.uint8)
     if f > 1:
         inside = cv2.resize(inside, (w, h), interpolation=cv2.INTER_NEAREST)
     return (inside > 0) | barrier
 
 
-def label_rooms(free: np.ndarray, *, min_area: float = 100.0, simplify: float = 1.5, footprint=None,
-                max_open: float = 0.25):
+def label_rooms(free: np.ndarray, *, min_area: float = 100.0, relative_min_area: float = 0.0, simplify: float = 1.5,
+                footprint=None, max_open: float = 0.25):
     """Label enclosed free space; the outside (regions touching the image border) is label 0.
+    Regions under ``min_area`` px, or under ``relative_min_area`` times the median area of the
+    others, are specks (boxes of furniture drawn as heavy as walls are far smaller than the rooms).
 
     With a ``footprint`` (see :func:`building_footprint`), free space outside it is the outside, and
     regions with more than ``max_open`` of their outline on the footprint's edge (a notch of the
@@ -66,24 +68,15 @@ def label_rooms(free: np.ndarray, *, min_area: float = 100.0, simplify: float = 
     keep[0] = False
     if footprint is not None:
         keep &= _open_fraction(labels, n, footprint) <= max_open
+    if relative_min_area and keep.any():
+        areas = stats[:, cv2.CC_STAT_AREA]
+        keep &= areas >= relative_min_area * float(np.median(areas[keep]))
     new_ids = np.zeros(n, np.int32)
     new_ids[keep] = np.arange(1, keep.sum() + 1)
     relabelled = new_ids[labels]
     regions = [describe_region(relabelled, int(new_ids[old]), tuple(int(v) for v in stats[old][:4]),
                                simplify=simplify) for old in np.flatnonzero(keep)]
     return relabelled, regions
-
-
-def drop_small_rooms(labels: np.ndarray, regions: list, min_area: float):
-    """:func:`label_rooms`' answer as if it had been asked for ``min_area``: smaller regions become
-    label 0 and the rest are numbered 1..n again, in the same order."""
-    from dataclasses import replace
-
-    keep = [r for r in regions if r.area >= min_area]
-    new_ids = np.zeros(int(labels.max()) + 1, np.int32)
-    for k, r in enumerate(keep, 1):
-        new_ids[r.label] = k
-    return new_ids[labels], [replace(r, label=k) for k, r in enumerate(keep, 1)]
 
 
 def _open_fraction(labels: np.ndarray, n: int, footprint: np.ndarray) -> np.ndarray:

@@ -47,6 +47,8 @@ def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle
     import cv2
     from skimage.morphology import skeletonize
 
+    from ..raster import framed
+
     mask = np.asarray(mask, bool)
     if not mask.any():
         return SkeletonGraph()
@@ -54,7 +56,7 @@ def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle
     crop = mask[ys.min():ys.max() + 1, xs.min():xs.max() + 1]
     w = float(width) if width else corridor_width(crop)
     # a one-pixel frame of background, so the distance transform always has a wall to measure to
-    crop = np.pad(crop, 1)
+    crop = framed(crop)
     y0, x0 = ys.min() - 1, xs.min() - 1
     # wide corridors (large scans) are traced at a scale where they are ~16 px wide: the skeleton's
     # cost grows with pixels, its answer is only needed to a fraction of the width
@@ -65,7 +67,7 @@ def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle
     skel = skeletonize(crop)
     nodes, edges = _trace(skel)
     graph = SkeletonGraph(nodes, edges, w / f)
-    dist = cv2.distanceTransform(np.pad(crop.astype(np.uint8), 1), cv2.DIST_L2, 5)[1:-1, 1:-1]
+    dist = cv2.distanceTransform(framed(crop.astype(np.uint8)), cv2.DIST_L2, 5)[1:-1, 1:-1]
     width_at = _width_at(dist, w / f, wide_ratio)
     _prune(graph, width_at)
     if _drop_wide(graph, dist, w / f, max_ratio=wide_ratio):

@@ -11,7 +11,7 @@ from ..mapschema import FloorMap
 from .corridors import is_corridor, merge_corridor_pieces, region_shape
 from .doors import add_door_node, find_doors
 from .masks import denoise
-from .rooms import building_footprint, drop_small_rooms, label_rooms
+from .rooms import building_footprint, label_rooms
 from .semantic import name_of, room_texts
 from .skeleton import corridor_graph
 
@@ -54,11 +54,8 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     lap("denoise")
     min_area = max(options.min_room_area, (options.room_fraction * masks.thickness) ** 2)
     footprint = building_footprint(~masks.free, int(round(options.footprint_gap * masks.thickness)))
-    labels, regions = label_rooms(masks.free, min_area=min_area, footprint=footprint)
-    if regions:  # boxes of furniture drawn as heavy as walls are far smaller than the plan's rooms
-        typical = float(np.median([r.area for r in regions]))
-        if options.relative_min_area * typical > min_area:
-            labels, regions = drop_small_rooms(labels, regions, options.relative_min_area * typical)
+    labels, regions = label_rooms(masks.free, min_area=min_area, relative_min_area=options.relative_min_area,
+                                  footprint=footprint)
     outside = masks.free & ~footprint
     lap("rooms")
     doors = find_doors(masks.door_parts, masks.window_parts, labels, outside)
