@@ -47,7 +47,8 @@ def label_rooms(free: np.ndarray, *, min_area: float = 100.0, relative_min_area:
                 footprint=None, max_open: float = 0.25):
     """Label enclosed free space; the outside (regions touching the image border) is label 0.
     Regions under ``min_area`` px, or under ``relative_min_area`` times the median area of the
-    others, are specks (boxes of furniture drawn as heavy as walls are far smaller than the rooms).
+    regions kept so far, are specks (boxes of furniture drawn as heavy as walls are far smaller
+    than the rooms).
 
     With a ``footprint`` (see :func:`building_footprint`), free space outside it is the outside, and
     regions with more than ``max_open`` of their outline on the footprint's edge (a notch of the
