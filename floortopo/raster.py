@@ -61,6 +61,16 @@ def has_holes(mask: np.ndarray) -> bool:
     return hierarchy is not None and bool((hierarchy[0, :, 3] >= 0).any())
 
 
+def ridge_width(mask: np.ndarray) -> float | None:
+    """Twice the median of ``mask``'s distance-transform ridge: its typical stroke width, px (None
+    when it has no ridge, as an empty mask)."""
+    import cv2
+
+    dist = cv2.distanceTransform(np.asarray(mask, np.uint8), cv2.DIST_L2, 5)
+    ridge = dist[(dist > 0) & (dist >= cv2.dilate(dist, np.ones((3, 3), np.uint8)) - 1e-3)]
+    return float(2 * np.median(ridge)) if ridge.size else None
+
+
 def framed(image: np.ndarray, width: int = 1) -> np.ndarray:
     """``image`` inside a frame of zeros ``width`` px wide: ``np.pad``'s answer, in a fraction of its
     time (it costs tens of microseconds a call, and the graph stages frame every region)."""

@@ -356,9 +356,7 @@ def test_has_holes_finds_exactly_the_pieces_of_the_rest_that_touch_no_border():
 
 
 def test_region_shape_without_holes_measures_what_filling_them_measures():
-    import cv2
-
-    from floortopo.raster import fill_small_holes
+    from floortopo.raster import fill_small_holes, ridge_width
 
     rng = np.random.default_rng(2)
     for _ in range(30):
@@ -372,10 +370,8 @@ def test_region_shape_without_holes_measures_what_filling_them_measures():
         ys, xs = np.nonzero(mask)
         crop = mask[ys.min():ys.max() + 1, xs.min():xs.max() + 1]
         framed = np.pad(crop, 1)
-        m = fill_small_holes(framed, int(0.25 * crop.sum())).astype(np.uint8)
-        dist = cv2.distanceTransform(np.pad(m, 1), cv2.DIST_L2, 5)
-        ridge = dist[(dist > 0) & (dist >= cv2.dilate(dist, np.ones((3, 3), np.uint8)) - 1e-3)]
-        assert region_shape(crop).width == float(2 * np.median(ridge))
+        m = fill_small_holes(framed, int(0.25 * crop.sum()))
+        assert region_shape(crop).width == ridge_width(np.pad(m, 1))
 
 
 def test_label_parts_numbers_the_kept_pieces_as_labelling_them_alone_would():

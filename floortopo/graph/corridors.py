@@ -20,9 +20,7 @@ def region_shape(region_mask: np.ndarray, *, hole_fraction: float = 0.25) -> Sha
     furniture drawn in a room would make it measure as a ring of narrow passages. The space is
     framed by one pixel first, so what it leaves of its box at the edge counts as one more hole (a
     nearly rectangular space measures as its box, with its doorways' pockets)."""
-    import cv2
-
-    from ..raster import fill_small_holes, framed, has_holes
+    from ..raster import fill_small_holes, framed, has_holes, ridge_width
 
     area = float(region_mask.sum())
     if area == 0:
@@ -35,9 +33,8 @@ def region_shape(region_mask: np.ndarray, *, hole_fraction: float = 0.25) -> Sha
         m = np.ones_like(box) if box.size - area <= max_hole else box
     m = m.astype(np.uint8)
     area = float(m.sum())
-    dist = cv2.distanceTransform(framed(m), cv2.DIST_L2, 5)
-    ridge = dist[(dist > 0) & (dist >= cv2.dilate(dist, np.ones((3, 3), np.uint8)) - 1e-3)]
-    width = float(2 * np.median(ridge)) if ridge.size else 1.0
+    width = ridge_width(framed(m))
+    width = 1.0 if width is None else width
     return Shape(width, area / width / width)
 
 

@@ -8,7 +8,7 @@ import numpy as np
 
 from ..classes import DOOR, WALL, WINDOW
 from ..errors import InvalidImageError
-from ..raster import Parts, label_parts
+from ..raster import Parts, label_parts, ridge_width
 
 
 @dataclass(frozen=True)
@@ -34,13 +34,8 @@ def check_class_map(classes) -> np.ndarray:
 
 def wall_thickness(wall: np.ndarray) -> float:
     """Median stroke width of the walls (twice the distance-transform ridge), at least 1 px."""
-    import cv2
-
-    if not wall.any():
-        return 1.0
-    dist = cv2.distanceTransform(wall.astype(np.uint8), cv2.DIST_L2, 5)
-    ridge = dist[(dist > 0) & (dist >= cv2.dilate(dist, np.ones((3, 3), np.uint8)) - 1e-3)]
-    return float(max(1.0, 2 * np.median(ridge))) if ridge.size else 1.0
+    width = ridge_width(wall)
+    return max(1.0, width) if width is not None else 1.0
 
 
 def denoise(classes, *, close_fraction: float = 0.5, min_door_fraction: float = 1.0) -> Masks:
