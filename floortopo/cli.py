@@ -24,7 +24,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("synth", help="write synthetic plans with exact truth",
                        description="Write synthetic plans: <id>.png, <id>_mask.png (classes 0 background, "
                                    "1 wall, 2 door, 3 window) and <id>.json (truth map, floortopo.map/1).")
-    p.add_argument("--style", required=True, help="hospital or residential")
+    p.add_argument("--style", required=True, help="hospital, residential (presets with a fixed look) or varied "
+                                                  "(every drawing attribute sampled)")
+    p.add_argument("--family", help="varied only: fix how walls are drawn (filled, grey, coloured, hatched, "
+                                    "outline, outline-fill, hairline, faint)")
     p.add_argument("--n", type=int, default=10, help="number of plans (default 10)")
     p.add_argument("--seed", type=int, default=0, help="seed; the same seed gives the same bytes (default 0)")
     p.add_argument("--out", required=True, help="output folder")
@@ -63,8 +66,9 @@ def build_parser() -> argparse.ArgumentParser:
                                    "state.json, log.csv and log.png into --out. Validation uses the last tenth "
                                    "of the training data (never a test split).")
     p.add_argument("--model", required=True, help="cefrn, unetpp, unet3p, dfpr or deeplabv3p")
-    p.add_argument("--data", required=True, help="comma-separated: r3d:PATH (train split), synth:hospital:N, "
-                                                 "synth:residential:N")
+    p.add_argument("--data", required=True, help="comma-separated: r3d:PATH (train split), cvc-fp:PATH (its "
+                                                 "train families), synth:STYLE:N (hospital, residential, varied), "
+                                                 "synth:varied-FAMILY:N")
     p.add_argument("--out", required=True, help="checkpoint folder")
     p.add_argument("--recipe", default="paper", help="paper (default: 512x512, batch 1, Adam 1e-4, 40k steps) or cpu")
     p.add_argument("--steps", type=int, help="override the recipe's number of steps")
@@ -191,7 +195,8 @@ def _segmenters(args) -> int:
 def _synth(args) -> int:
     from .synth import write_plans
 
-    ids = write_plans(args.out, style=args.style, n=args.n, seed=args.seed, workers=args.workers)
+    ids = write_plans(args.out, style=args.style, n=args.n, seed=args.seed, workers=args.workers,
+                      family=args.family)
     print(f"wrote {len(ids)} {args.style} plans to {args.out}")
     return 0
 

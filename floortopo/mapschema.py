@@ -38,6 +38,7 @@ class FloorMap:
     nodes: list[dict] = field(default_factory=list)
     edges: list[dict] = field(default_factory=list)
     units: str = "px"
+    meta: dict = field(default_factory=dict)  # free-form facts about the plan (a synthetic plan's style)
 
     # -- building -------------------------------------------------------------------------
     def add_node(self, node: dict) -> None:
@@ -60,13 +61,16 @@ class FloorMap:
 
     # -- conversions ----------------------------------------------------------------------
     def to_dict(self) -> dict:
-        return {
+        doc = {
             "format": FORMAT,
             "image": {"width": int(self.width), "height": int(self.height)},
             "units": self.units,
             "nodes": self.nodes,
             "edges": self.edges,
         }
+        if self.meta:
+            doc["meta"] = self.meta
+        return doc
 
     @classmethod
     def from_dict(cls, doc: dict) -> "FloorMap":
@@ -77,6 +81,7 @@ class FloorMap:
             nodes=[dict(n) for n in doc["nodes"]],
             edges=[dict(e) for e in doc["edges"]],
             units=doc.get("units", "px"),
+            meta=dict(doc.get("meta", {})),
         )
 
     def to_json(self, *, indent: int | None = 1) -> str:
@@ -121,6 +126,8 @@ def validate(doc: dict) -> None:
         raise SchemaError(f"'image' must be {{'width': int, 'height': int}}, got {image!r}")
     if doc.get("units", "px") != "px":
         raise SchemaError(f"units must be 'px', got {doc.get('units')!r}")
+    if not isinstance(doc.get("meta", {}), dict):
+        raise SchemaError(f"'meta' must be an object, got {doc.get('meta')!r}")
     nodes, edges = doc.get("nodes"), doc.get("edges")
     if not isinstance(nodes, list) or not isinstance(edges, list):
         raise SchemaError("'nodes' and 'edges' must be lists")

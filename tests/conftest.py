@@ -22,4 +22,5 @@ def synth_dir(tmp_path_factory):
     out = tmp_path_factory.mktemp("synth")
     write_plans(out, style="hospital", n=6, seed=101)
     write_plans(out, style="residential", n=6, seed=202)
+    write_plans(out, style="varied", n=10, seed=303)
     return out

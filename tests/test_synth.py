@@ -18,9 +18,9 @@ def samples(synth_dir):
     return list(SyntheticPlans(synth_dir))
 
 
-def test_both_styles_present(samples):
-    styles = {s.id.split("_")[0] for s in samples}
-    assert styles == {"hospital", "residential"}
+def test_every_style_present(samples):
+    styles = {s.id.split("_")[0].split("-")[0] for s in samples}
+    assert styles == {"hospital", "residential", "varied"}
 
 
 def test_every_room_reachable_through_doors(samples):
@@ -105,7 +105,9 @@ def test_intersections_inside_corridors(samples):
         corridor = Polygon(s.map.nodes_of("corridor")[0]["polygon"])
         for node in s.map.nodes_of("intersection"):
             assert corridor.buffer(1).contains(Point(node["x"], node["y"])), (s.id, node["id"])
-            assert node["tol"] >= 36
+            # corridors are at least 36 px wide at the presets' scale; varied plans are drawn scaled
+            scale = s.map.meta.get("style", {}).get("px_per_m", 50) / 50
+            assert node["tol"] >= 36 * scale - 1
         trunk = [e for e in s.map.edges if e["kind"] == "trunk"]
         assert len(trunk) >= 1
 

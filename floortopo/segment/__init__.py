@@ -20,6 +20,8 @@ BUILTIN = {
                   "Classical CV: ink binarisation, wall-thickness filters, gap bridging for doors, "
                   "window symbols told apart. Needs no weights.", None),
     "cefrn": (_NEURAL + "CEFRNSegmenter", "CEFRN (torch; 4.40 M parameters).", "cefrn"),
+    "unet": (_NEURAL + "UNetSegmenter", "Light U-Net (torch; 1.96 M parameters), trained on R3D, CVC-FP and "
+                                        "varied synthetic drawing styles.", "unet"),
     "unetpp": (_NEURAL + "UNetPPSegmenter", "UNet++ baseline (torch).", "unetpp"),
     "unet3p": (_NEURAL + "UNet3PSegmenter", "UNet3+ baseline (torch).", "unet3p"),
     "dfpr": (_NEURAL + "DFPRSegmenter", "DFPR-like multi-task baseline, VGG-16 (torch).", "dfpr"),

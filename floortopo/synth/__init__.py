@@ -10,7 +10,9 @@ import numpy as np
 from ..errors import ConfigError, UnknownComponentError
 from ..mapschema import FloorMap
 
-STYLES = ("hospital", "residential")
+#: plan styles: the two presets keep a fixed look; "varied" draws a hospital or residential layout
+#: in a look sampled attribute by attribute (:mod:`floortopo.synth.styles`)
+STYLES = ("hospital", "residential", "varied")
 
 
 @dataclass(frozen=True)
@@ -28,8 +30,11 @@ def plan_rng(style: str, seed: int, index: int, attempt: int = 0) -> np.random.G
     return np.random.default_rng(np.random.SeedSequence([int(seed), int(index), STYLES.index(style), attempt]))
 
 
-def generate_plan(style: str, seed: int, index: int = 0) -> Plan:
-    """One plan; the same (style, seed, index) gives the same plan, byte for byte.
+def generate_plan(style: str, seed: int, index: int = 0, *, family: str | None = None) -> Plan:
+    """One plan; the same (style, seed, index, family) gives the same plan, byte for byte.
+
+    ``family`` (``varied`` only) fixes how walls are drawn: one of
+    :data:`floortopo.synth.styles.WALL_FAMILIES`; by default it is sampled too.
 
     Examples
     --------
@@ -47,6 +52,10 @@ def generate_plan(style: str, seed: int, index: int = 0) -> Plan:
         raise UnknownComponentError("plan style", style, STYLES)
     if not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ConfigError(f"seed must be a non-negative integer, got {seed!r}")
+    if family is not None and style != "varied":
+        raise ConfigError(f"family applies to the 'varied' style only, got style {style!r}")
+    if style == "varied":
+        return _varied_plan(seed, index, family)
     make = hospital_layout if style == "hospital" else residential_layout
     for attempt in range(MAX_ATTEMPTS):  # rare layouts leave a room with no wall long enough for a door
         rng = plan_rng(style, seed, index, attempt)
@@ -61,11 +70,42 @@ def generate_plan(style: str, seed: int, index: int = 0) -> Plan:
     return Plan(f"{style}_{seed}_{index:04d}", image, mask, fmap)
 
 
+def _varied_plan(seed: int, index: int, family: str | None) -> Plan:
+    """A hospital or residential layout, some with a corner cut away, at a sampled scale, drawn in a
+    sampled :class:`~floortopo.synth.styles.DrawStyle`."""
+    from .hospital import hospital_layout
+    from .residential import residential_layout
+    from .styles import cut_corner, draw_styled, sample_style, scale_layout, scan
+    from .truth import truth_map
+
+    for attempt in range(MAX_ATTEMPTS):
+        rng = plan_rng("varied", seed, index, attempt)
+        look = sample_style(rng, family=family)
+        make = hospital_layout if rng.random() < 0.6 else residential_layout
+        # laid out at the presets' scale with the wall it will have once scaled
+        layout = make(rng, wall=look.wall / look.scale)
+        if layout.all_reachable():
+            break
+    else:
+        raise RuntimeError(f"no connected varied layout for seed {seed}, index {index}")
+    if rng.random() < 0.35:
+        cut_corner(rng, layout)
+    if look.exterior is not None:
+        layout.exterior = look.exterior / look.scale
+    scale_layout(layout, look.scale)
+    drawing = draw_styled(layout, rng, look)
+    image, mask, labels, matrix = scan(drawing.image, drawing.mask, drawing.labels, look, rng)
+    fmap = truth_map(layout, drawing, labels, matrix)
+    fmap.meta["style"] = {"family": look.family, "wall": look.wall, "exterior": look.exterior,
+                          "px_per_m": round(50 * look.scale, 1)}
+    return Plan(f"varied-{look.family}_{seed}_{index:04d}", image, mask, fmap)
+
+
 def _write_one(args) -> str:
     from ..imageio import encode_png, write_atomic
 
-    style, seed, index, out = args
-    plan = generate_plan(style, seed, index)
+    style, seed, index, out, family = args
+    plan = generate_plan(style, seed, index, family=family)
     out = Path(out)
     write_atomic(out / f"{plan.id}.png", encode_png(plan.image))
     write_atomic(out / f"{plan.id}_mask.png", encode_png(plan.mask))
@@ -73,13 +113,20 @@ def _write_one(args) -> str:
     return plan.id
 
 
-def write_plans(out, *, style: str, n: int, seed: int, workers: int = 1) -> list[str]:
-    """Write ``n`` plans (image, class mask PNG, truth JSON) into ``out``; returns their ids."""
+def write_plans(out, *, style: str, n: int, seed: int, workers: int = 1, family: str | None = None) -> list[str]:
+    """Write ``n`` plans (image, class mask PNG, truth JSON) into ``out``; returns their ids.
+    ``family`` fixes the wall family of ``varied`` plans (see :func:`generate_plan`)."""
+    from .styles import WALL_FAMILIES
+
     if style not in STYLES:
         raise UnknownComponentError("plan style", style, STYLES)
+    if family is not None and style != "varied":
+        raise ConfigError(f"family applies to the 'varied' style only, got style {style!r}")
+    if family is not None and family not in WALL_FAMILIES:
+        raise UnknownComponentError("wall family", family, WALL_FAMILIES)
     if not isinstance(n, int) or n < 1:
         raise ConfigError(f"n must be a positive integer, got {n!r}")
-    jobs = [(style, seed, i, str(out)) for i in range(n)]
+    jobs = [(style, seed, i, str(out), family) for i in range(n)]
     if workers > 1 and n > 1:
         from concurrent.futures import ProcessPoolExecutor
 

@@ -17,11 +17,13 @@ DOOR_SYMBOLS = ("swing", "swing", "swing", "swing", "double", "sliding", "bare")
 SMALL_NAMES = [["WC"], ["Store"], ["Cleaner"], ["Linen"], ["Sluice"], ["Shower"], ["Utility"]]
 
 
-def hospital_layout(rng) -> Layout:
+def hospital_layout(rng, *, wall: float | None = None) -> Layout:
+    """A hospital floor; ``wall`` (px) replaces the sampled wall thickness (the rng draws the same)."""
     width, height = int(rng.integers(1100, 1320)), int(rng.integers(820, 960))
     margin = int(rng.integers(55, 80))
     bx0, by0, bx1, by1 = margin, margin, width - margin, height - margin - 20
-    wall = int(rng.choice([3, 4, 5])) if rng.random() < 0.3 else int(rng.integers(6, 13))
+    drawn = int(rng.choice([3, 4, 5])) if rng.random() < 0.3 else int(rng.integers(6, 13))
+    wall = drawn if wall is None else wall
     shape = SHAPES[rng.integers(len(SHAPES))]
     net = _corridor_network(rng, shape, bx0, by0, bx1, by1)
     corridor = net.polygon()

@@ -85,6 +85,11 @@ class Layout:
     corridors: CorridorNetwork | None
     openings: list = field(default_factory=list)
     railings: list = field(default_factory=list)  # indices of spaces drawn with thin railings (balconies)
+    exterior: float | None = None  # outer wall thickness, px, where it differs from ``wall``
+
+    def thickness_of(self, op: "Opening") -> float:
+        """The thickness of the wall an opening is in: exterior openings join one space only."""
+        return self.exterior if (self.exterior is not None and len(op.spaces) == 1) else self.wall
 
     def outline(self):
         return ops.unary_union([s.polygon for s in self.spaces])

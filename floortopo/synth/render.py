@@ -49,14 +49,25 @@ def rasterise(layout: Layout) -> tuple[np.ndarray, np.ndarray]:
     shape = (layout.height, layout.width)
     labels = np.zeros(shape, np.int32)
     wall = np.zeros(shape, np.uint8)
+    bands = []
     for k, space in enumerate(layout.spaces):
         cv2.fillPoly(labels, [_fx(space.polygon.exterior.coords)], k + 1, cv2.LINE_8, SHIFT)
         thickness = max(2, layout.wall // 3) if k in layout.railings else layout.wall
-        _fill(wall, _ring_band(space.polygon, thickness), 1)
+        bands.append(_ring_band(space.polygon, thickness))
+    if layout.exterior is None:
+        for band in bands:
+            _fill(wall, band, 1)
+    else:  # interior walls stop where the outer wall, of its own thickness, begins
+        outline = layout.outline()
+        inner = outline.buffer(-layout.exterior / 2 + 0.5, join_style="mitre")
+        _fill(wall, ops.unary_union(bands).intersection(inner), 1)
+        for ring in [outline.exterior, *outline.interiors] if outline.geom_type == "Polygon" else \
+                [r for g in outline.geoms for r in (g.exterior, *g.interiors)]:
+            _fill(wall, ring.buffer(layout.exterior / 2, cap_style="square", join_style="mitre"), 1)
     mask = np.where(wall > 0, WALL, 0).astype(np.uint8)
     for op in layout.openings:
         quad = np.zeros(shape, np.uint8)
-        cv2.fillPoly(quad, [_fx(opening_quad(op, layout.wall))], 1, cv2.LINE_8, SHIFT)
+        cv2.fillPoly(quad, [_fx(opening_quad(op, layout.thickness_of(op)))], 1, cv2.LINE_8, SHIFT)
         mask[(quad > 0) & (wall > 0)] = WINDOW if op.kind == "window" else DOOR
     labels[mask > 0] = 0
     return mask, labels
@@ -70,6 +81,8 @@ def _fill(canvas: np.ndarray, geom, value) -> None:
     import cv2
 
     for part in getattr(geom, "geoms", [geom]):
+        if part.geom_type != "Polygon":  # slivers of an intersection
+            continue
         rings = [_fx(part.exterior.coords)] + [_fx(r.coords) for r in part.interiors]
         cv2.fillPoly(canvas, rings, value, cv2.LINE_8, SHIFT)
 
@@ -301,10 +314,10 @@ def _dimension_text(poly, scale, units, rng) -> str:
 # -- furniture and margins --------------------------------------------------------------------------
 
 
-def _furniture(img, layout: Layout, ink, rng, taken) -> None:
-
+def _furniture(img, layout: Layout, ink, rng, taken, *, density: float = 0.75) -> None:
+    """Furniture in about ``density`` of the rooms, stair treads in stairs."""
     for k, space in enumerate(layout.spaces):
-        if space.kind != "room" or k in layout.railings or rng.random() < 0.25:
+        if space.kind != "room" or k in layout.railings or rng.random() < 1 - density:
             continue
         inner = space.polygon.buffer(-(layout.wall / 2 + 5), join_style="mitre")
         if inner.is_empty or inner.geom_type != "Polygon":

@@ -18,11 +18,13 @@ ROOM_NAMES = {
 }
 
 
-def residential_layout(rng) -> Layout:
+def residential_layout(rng, *, wall: float | None = None) -> Layout:
+    """A flat; ``wall`` (px) replaces the sampled wall thickness (the rng draws the same)."""
     width, height = int(rng.integers(900, 1250)), int(rng.integers(720, 950))
     margin = int(rng.integers(60, 90))
     bx0, by0, bx1, by1 = margin, margin, width - margin, height - margin - 20
-    wall = int(rng.integers(5, 15))
+    drawn = int(rng.integers(5, 15))
+    wall = drawn if wall is None else wall
     net = _hall(rng, bx0, by0, bx1, by1)
     hall = net.polygon()
     outer = box(bx0, by0, bx1, by1)

@@ -13,6 +13,7 @@ from ...errors import ConfigError, UnknownComponentError
 #: name -> (module:class, paper parameter count in millions)
 MODELS = {
     "cefrn": ("floortopo.segment.neural.cefrn:CEFRN", 4.40),
+    "unet": ("floortopo.segment.neural.unet:UNet", None),  # light; not a paper baseline
     "unetpp": ("floortopo.segment.neural.baselines:UNetPP", 8.37),
     "unet3p": ("floortopo.segment.neural.baselines:UNet3P", 26.99),
     "dfpr": ("floortopo.segment.neural.baselines:DFPRNet", 28.91),

@@ -70,8 +70,12 @@ class NeuralSegmenter(Segmenter):
         _, config = self._load()
         rgbs = [level_paper(rgb) for rgb in rgbs]  # as in training
         if config.get("input_mode") != "resize512":
-            return [self._decide(p) for p in self._predict_all(rgbs, batch)]
-        small = [cv2.resize(rgb, (512, 512), interpolation=cv2.INTER_AREA) for rgb in rgbs]
+            side = config.get("max_side")  # the working resolution the network was trained at
+            if not side or all(max(rgb.shape[:2]) <= side for rgb in rgbs):
+                return [self._decide(p) for p in self._predict_all(rgbs, batch)]
+            small = [_within(rgb, side) for rgb in rgbs]
+        else:
+            small = [cv2.resize(rgb, (512, 512), interpolation=cv2.INTER_AREA) for rgb in rgbs]
         out = []
         for rgb, probs in zip(rgbs, self._predict_all(small, batch)):
             h, w = rgb.shape[:2]
@@ -159,6 +163,17 @@ class NeuralSegmenter(Segmenter):
         return self._session.run(None, {"image": batch})[0]
 
 
+def _within(rgb: np.ndarray, side: int) -> np.ndarray:
+    """``rgb`` brought down (area interpolation) until its longer side is at most ``side``."""
+    import cv2
+
+    f = side / max(rgb.shape[:2])
+    if f >= 1:
+        return rgb
+    return cv2.resize(rgb, (max(1, round(rgb.shape[1] * f)), max(1, round(rgb.shape[0] * f))),
+                      interpolation=cv2.INTER_AREA)
+
+
 def log_probs(probs: np.ndarray) -> np.ndarray:
     """Log-probabilities (floored at 1e-6) of averaged tile probabilities, where biases are added."""
     return np.log(np.clip(probs, 1e-6, 1.0))
@@ -208,6 +223,8 @@ def _segmenter_for(model: str, doc: str):
 
 
 CEFRNSegmenter = _segmenter_for("cefrn", "CEFRN (4.40 M parameters), trained weights.")
+UNetSegmenter = _segmenter_for("unet", "Light U-Net (1.96 M parameters) trained on R3D, CVC-FP and varied "
+                                       "synthetic styles.")
 UNetPPSegmenter = _segmenter_for("unetpp", "UNet++ baseline.")
 UNet3PSegmenter = _segmenter_for("unet3p", "UNet3+ baseline.")
 DFPRSegmenter = _segmenter_for("dfpr", "DFPR-like multi-task baseline (VGG-16).")

@@ -48,34 +48,104 @@ RECIPES = {
 }
 
 
-def load_training_data(spec: str, *, seed: int = 0):
-    """``r3d:PATH`` (its train split), ``synth:hospital:N`` / ``synth:residential:N`` (generated,
-    seed ``1000 + seed``), comma-separated. Returns (images with their paper levelled to white, as the
-    segmenter sees them, masks in the paper's 3 classes, room types)."""
-    from ...datasets import R3D
-    from ...imageio import level_paper
-    from ...synth import generate_plan
+@dataclass
+class TrainingData:
+    """Plans to train on, from one or more sources (the parts of a ``--data`` spec).
 
-    images, masks, rooms = [], [], []
+    Each source keeps its last tenth for validation; crops are drawn from a source picked by its
+    weight, then from a plan of that source's training part."""
+
+    images: list  # (H, W, 3) uint8, paper levelled, at most MAX_SIDE px a side
+    masks: list  # (H, W) uint8, the paper's three classes
+    rooms: list  # room types or None
+    sources: list  # (name, weight, train indices, validation indices)
+
+    def pick(self, rng, n: int) -> list[int]:
+        """``n`` training plan indices: one source by weight, then a plan of it, for each."""
+        if len(self.sources) == 1:  # as single-source runs always drew them
+            return list(rng.choice(self.sources[0][2], size=n))
+        w = np.array([s[1] for s in self.sources], float)
+        picks = rng.choice(len(self.sources), size=n, p=w / w.sum())
+        return [int(rng.choice(self.sources[k][2])) for k in picks]
+
+
+#: the working resolution of plans too large to take whole: their longer side is brought down to
+#: this (networks see walls and doors at the scale they were trained on; large scans of 300 dpi
+#: have walls 30 px thick); the segmenter does the same at inference (``max_side`` in config.json)
+MAX_SIDE = 2048
+
+
+def load_training_data(spec: str, *, seed: int = 0) -> TrainingData:
+    """Comma-separated sources, each optionally ``@WEIGHT`` (default 1): ``r3d:PATH`` (its train
+    split), ``cvc-fp:PATH`` (all 81 plans; its validation families last), ``synth:STYLE:N`` for
+    STYLE hospital, residential or varied (wall families in turn), ``synth:varied-F1+F2:N`` (only
+    those wall families); generated with seed ``1000 + seed``. Images are levelled to white paper as
+    the segmenter sees them, brought within :data:`MAX_SIDE`; masks in the paper's 3 classes."""
+    images, masks, rooms, sources = [], [], [], []
     for part in spec.split(","):
-        kind, _, rest = part.partition(":")
-        if kind == "r3d":
-            for s in R3D(rest, split="train"):
-                images.append(level_paper(s.image))
-                masks.append(to_paper_classes(s.mask))
-                rooms.append(s.room_types)
-        elif kind == "synth":
-            style, _, n = rest.partition(":")
-            for i in range(int(n or 20)):
-                plan = generate_plan(style, seed=1000 + seed, index=i)
-                images.append(level_paper(plan.image))
-                masks.append(to_paper_classes(plan.mask))
-                rooms.append(None)
-        else:
-            raise ConfigError(f"training data must be r3d:PATH or synth:STYLE:N, got {part!r}")
-    if not images:
-        raise ConfigError(f"no training data in {spec!r}")
-    return images, masks, rooms
+        body, _, weight = part.partition("@")
+        try:
+            weight = float(weight) if weight else 1.0
+        except ValueError:
+            raise ConfigError(f"a source's weight must be a number, got {part!r}") from None
+        start = len(images)
+        for image, mask, room in _source(body, seed):
+            image, mask, room = _within(image, mask, room, MAX_SIDE)
+            images.append(image)
+            masks.append(mask)
+            rooms.append(room)
+        n = len(images) - start
+        if n == 0:
+            raise ConfigError(f"no training data in {body!r}")
+        n_val = _held_out(n)
+        idx = list(range(start, len(images)))
+        sources.append((body, weight, idx[:n - n_val], idx[n - n_val:]))
+    return TrainingData(images, masks, rooms, sources)
+
+
+def _source(body: str, seed: int):
+    """(levelled image, paper-class mask, room types or None) of each plan of one source."""
+    from ...datasets import R3D
+    from ...datasets.cvcfp import CVCFP, VALIDATION_FAMILIES, style_family
+    from ...imageio import level_paper
+    from ...synth import STYLES, generate_plan
+    from ...synth.styles import WALL_FAMILIES
+
+    kind, _, rest = body.partition(":")
+    if kind == "r3d":
+        for s in R3D(rest, split="train"):
+            yield level_paper(s.image), to_paper_classes(s.mask), s.room_types
+    elif kind == "cvc-fp":
+        ds = CVCFP(rest, with_maps=False)
+        ds.ids = sorted(ds.ids, key=lambda i: style_family(i) in VALIDATION_FAMILIES)  # validation last
+        for s in ds:
+            yield level_paper(s.image), to_paper_classes(s.mask), None
+    elif kind == "synth":
+        style, _, n = rest.partition(":")
+        style, _, only = style.partition("-")
+        families = only.split("+") if only else list(WALL_FAMILIES)
+        if style not in STYLES or (only and style != "varied"):
+            raise ConfigError(f"synthetic training data must be synth:STYLE:N with STYLE one of {STYLES} "
+                              f"(or varied-FAMILY+FAMILY), got {body!r}")
+        for i in range(int(n or 20)):
+            family = families[i % len(families)] if style == "varied" else None
+            plan = generate_plan(style, seed=1000 + seed, index=i, family=family)
+            yield level_paper(plan.image), to_paper_classes(plan.mask), None
+    else:
+        raise ConfigError(f"training data must be r3d:PATH, cvc-fp:PATH or synth:STYLE:N, got {body!r}")
+
+
+def _within(image, mask, rooms, max_side: int):
+    """A plan brought down (area interpolation; nearest for labels) until its longer side is at most
+    ``max_side``."""
+    import cv2
+
+    f = max_side / max(mask.shape)
+    if f >= 1:
+        return image, mask, rooms
+    size = (max(1, round(mask.shape[1] * f)), max(1, round(mask.shape[0] * f)))
+    return (cv2.resize(image, size, interpolation=cv2.INTER_AREA), cv2.resize(mask, size, interpolation=cv2.INTER_NEAREST),
+            None if rooms is None else cv2.resize(rooms, size, interpolation=cv2.INTER_NEAREST))
 
 
 def _sample(rng, image, mask, rooms, recipe: Recipe):
@@ -172,9 +242,8 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
     rng = np.random.default_rng(seed)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    images, masks, rooms = load_training_data(data, seed=seed)
-    n_train = len(images) - _held_out(len(images))
-    train_idx, val_idx = list(range(n_train)), list(range(n_train, len(images)))
+    data_set = load_training_data(data, seed=seed)
+    images, masks, rooms = data_set.images, data_set.masks, data_set.rooms
     model = prepare_model(create_model(model_name, **(model_args or {})), device, rec)
     opt = torch.optim.Adam(model.parameters(), lr=rec.lr)
     start = cycle_start = 0
@@ -210,8 +279,7 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
             model.train()
             for g in opt.param_groups:
                 g["lr"] = sched(step)
-            batch = [_sample(rng, images[i], masks[i], rooms[i], rec)
-                     for i in rng.choice(train_idx, size=rec.batch)]
+            batch = [_sample(rng, images[i], masks[i], rooms[i], rec) for i in data_set.pick(rng, rec.batch)]
             x = torch.from_numpy(np.stack([b[0] for b in batch]).astype(np.float32) / 255).permute(0, 3, 1, 2)
             y = torch.from_numpy(np.stack([b[1] for b in batch]).astype(np.int64))
             x, y = x.to(device), y.to(device)
@@ -223,9 +291,11 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
             out_of_time = max_minutes is not None and time.perf_counter() - t0 > 60 * max_minutes
             last = step + 1 == rec.steps or out_of_time
             if (step + 1) % val_every == 0 or last:
-                val = _validate(model, [images[i] for i in val_idx], [masks[i] for i in val_idx], rec, device)
-                wio.save(model, out, name=model_name, input_mode=rec.input_mode,
-                         extra={"recipe": recipe, "recipe_args": asdict(rec), "data": data, "step": step + 1})
+                val = _validate(model, data_set, rec, device)
+                extra = {"recipe": recipe, "recipe_args": asdict(rec), "data": data, "step": step + 1}
+                if len(data_set.sources) > 1 or model_name == "unet":  # trained at the working resolution
+                    extra["max_side"] = MAX_SIDE
+                wio.save(model, out, name=model_name, input_mode=rec.input_mode, extra=extra)
                 torch.save(opt.state_dict(), out / "optimizer.pt")
                 (out / "state.json").write_text(json.dumps({"step": step + 1, "cycle_start": cycle_start,
                                                             "lr": rec.lr}))
@@ -277,12 +347,25 @@ def _progress(it, enabled: bool):
     return tqdm(it, desc="train", unit="step")
 
 
-def _validate(model, images, masks, rec: Recipe, device: str = "cpu"):
-    """Wall and door IoU on held-out train plans, predicted whole (native) or at 512 (paper), in float32."""
+def _validate(model, data: TrainingData, rec: Recipe, device: str = "cpu"):
+    """Wall and door IoU on each source's held-out plans, predicted whole (native) or at 512 (paper),
+    in float32; averaged over the sources, so a source of large plans does not outweigh the rest."""
+    from ...metrics import scores
+
+    walls, doors = [], []
+    for _, _, _, val_idx in data.sources:
+        cm = _confusion_on(model, [data.images[i] for i in val_idx], [data.masks[i] for i in val_idx], rec, device)
+        s = scores(cm)
+        walls.append(float(s["iou"][1]))
+        doors.append(float(s["iou"][2]))
+    return float(np.mean(walls)), float(np.mean(doors))
+
+
+def _confusion_on(model, images, masks, rec: Recipe, device: str):
     import cv2
     import torch
 
-    from ...metrics import confusion, scores
+    from ...metrics import confusion
 
     model.eval()
     cm = np.zeros((3, 3), np.int64)
@@ -298,8 +381,7 @@ def _validate(model, images, masks, rec: Recipe, device: str = "cpu"):
             # float32, as the segmenter runs: bfloat16 inference scored walls far lower (0.43 vs 0.93 IoU)
             logp = model(torch.from_numpy(x.astype(np.float32) / 255).permute(2, 0, 1)[None].to(device))
             cm += confusion(logp[0].argmax(0).cpu().numpy()[:h, :w], mask)
-    s = scores(cm)
-    return float(s["iou"][1]), float(s["iou"][2])
+    return cm
 
 
 def _held_out(n: int) -> int:
@@ -308,10 +390,10 @@ def _held_out(n: int) -> int:
 
 
 def validation_slice(data: str):
-    """(images, masks) that ``train`` holds out of ``data`` for validation."""
-    images, masks, _ = load_training_data(data)
-    n_val = _held_out(len(images))
-    return images[-n_val:], masks[-n_val:]
+    """(images, masks) that ``train`` holds out of ``data`` for validation (every source's)."""
+    d = load_training_data(data)
+    held = [i for _, _, _, val in d.sources for i in val]
+    return [d.images[i] for i in held], [d.masks[i] for i in held]
 
 
 def calibrate_bias(folder, data: str, *, grid=np.arange(-4.0, 4.01, 0.25)) -> list[float]:

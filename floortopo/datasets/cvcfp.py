@@ -1,0 +1,185 @@
+"""CVC-FP (Heras et al. 2015): scanned plans ``<id>.png`` labelled by ``<id>_gt_<k>.svg`` polygons.
+
+A CVC-FP ``Door`` polygon is the door's swing sector, not the opening in the wall; our door class is
+the wall gap, so each door becomes the gap between the wall (and window) polygons beside its sector:
+the wall lines closed along rows and along columns over the sector's size, kept where they touch
+the sector. Rooms are the ``Room`` polygons less walls and openings; ``Separation`` (a room boundary
+with no wall drawn) stays free space, as it looks on the plan.
+
+Splits are by drawing style (the id's family: ``Ia``, ``IIb``, ``image0``, ...), so a validation set
+is a style the training set did not see; ``split="all"`` takes every plan listed in ``plans.txt``.
+"""
+
+from __future__ import annotations
+
+import re
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+
+from ..classes import DOOR, WALL, WINDOW
+from ..errors import DatasetError, check_choice
+from ..imageio import load_image
+from .sample import PlanDataset, Sample
+
+TYPE_NAMES = ("background", "room")
+#: families kept for validation when ``split="val"`` (the rest are ``split="train"``)
+VALIDATION_FAMILIES = ("IIb", "Ic")
+
+
+def style_family(plan_id: str) -> str:
+    """The drawing-style family of a CVC-FP id: its prefix before the first ``_`` (``IIa``, ``Ib``),
+    ``image0`` for the large scans, ``p`` for ``p1``..``p4``, ``digits`` for the numbered plans."""
+    if plan_id.isdigit():
+        return "digits"
+    if "_" in plan_id:
+        return plan_id.split("_", 1)[0]
+    return re.sub(r"\d+$", "", plan_id) or plan_id
+
+
+class CVCFP(PlanDataset):
+    """The CVC-FP plans under ``root`` listed in ``plans.txt``.
+
+    Parameters
+    ----------
+    root : path
+        Folder with ``plans.txt``, the images and their ``_gt_`` SVGs.
+    split : {"all", "train", "val"}
+        ``val`` holds the families in :data:`VALIDATION_FAMILIES`, ``train`` the others.
+    with_maps : bool
+        Derive each plan's truth map (rooms and doors; seconds on the large scans). Training needs
+        only the masks.
+    """
+
+    name = "cvc-fp"
+
+    def __init__(self, root, *, split: str = "all", with_maps: bool = True):
+        check_choice("CVCFP", "split", split, ("all", "train", "val"))
+        self.root = Path(root)
+        self.with_maps = with_maps
+        listing = self.root / "plans.txt"
+        if not listing.is_file():
+            raise DatasetError(f"CVC-FP plan list not found: {listing}")
+        ids = [line.strip() for line in listing.read_text().splitlines() if line.strip()]
+        if split != "all":
+            ids = [i for i in ids if (style_family(i) in VALIDATION_FAMILIES) == (split == "val")]
+        self.ids = ids
+
+    def _files(self, sid: str) -> tuple[Path, Path]:
+        images = [p for p in (self.root / f"{sid}.png", self.root / f"{sid}.jpg") if p.is_file()]
+        labels = sorted(self.root.glob(f"{sid}_gt_*.svg"))
+        if not images or not labels:
+            raise DatasetError(f"CVC-FP plan {sid!r}: image or _gt_ SVG missing under {self.root}")
+        return images[0], labels[0]
+
+    def __getitem__(self, index: int) -> Sample:
+        from .truth import truth_map_from_labels
+
+        sid = self.ids[index]
+        image_path, svg = self._files(sid)
+        image = load_image(image_path)
+        mask, rooms = rasterise(parse_polygons(svg), image.shape[:2])
+        room_types = (rooms > 0).astype(np.uint8)
+        sample = Sample(sid, image, mask, room_types, rooms, TYPE_NAMES, None, self.name)
+        if not self.with_maps:
+            return sample
+        return Sample(sid, image, mask, room_types, rooms, TYPE_NAMES, truth_map_from_labels(sample), self.name)
+
+
+def parse_polygons(path: Path) -> list[tuple[str, np.ndarray]]:
+    """``(class, (N, 2) float points)`` of every ``<polygon>`` in a CVC-FP SVG."""
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError) as exc:
+        raise DatasetError(f"{path}: not a readable SVG ({exc})") from None
+    out = []
+    for elem in root.iter():
+        if not elem.tag.endswith("polygon"):
+            continue
+        try:
+            pts = np.array([[float(v) for v in p.split(",")] for p in elem.get("points", "").split()], float)
+        except ValueError:
+            raise DatasetError(f"{path}: polygon {elem.get('id')!r} has unreadable points") from None
+        if len(pts) >= 3:
+            out.append((elem.get("class", ""), pts))
+    return out
+
+
+def rasterise(polygons, shape) -> tuple[np.ndarray, np.ndarray]:
+    """(class mask, room instance labels) from CVC-FP polygons on an image of ``shape``."""
+    import cv2
+
+    mask = np.zeros(shape, np.uint8)
+    rooms = np.zeros(shape, np.int32)
+    doors = []
+    for cls, pts in polygons:
+        p = [np.round(pts).astype(np.int32)]
+        if cls == "Wall":
+            cv2.fillPoly(mask, p, WALL)
+        elif cls == "Window":
+            cv2.fillPoly(mask, p, WINDOW)
+        elif cls == "Door":
+            doors.append(pts)
+        elif cls == "Room":
+            cv2.fillPoly(rooms, p, int(rooms.max()) + 1)
+    from ..raster import ridge_width
+
+    thickness = ridge_width(mask == WALL) or 1.0
+    for sector in doors:
+        gap = door_gap(mask > 0, sector, max_depth=2.5 * thickness)
+        mask[gap] = DOOR
+    rooms[mask > 0] = 0
+    return mask, grow_rooms(rooms, mask == 0, reach=1.5 * thickness)
+
+
+def grow_rooms(rooms: np.ndarray, free: np.ndarray, *, reach: float) -> np.ndarray:
+    """Room labels spread over the free pixels up to ``reach`` px from them (CVC-FP's room polygons
+    often stop a few pixels short of the walls, so doors would touch no room)."""
+    import cv2
+
+    dist, nearest = cv2.distanceTransformWithLabels((rooms == 0).astype(np.uint8), cv2.DIST_L2, 5,
+                                                    labelType=cv2.DIST_LABEL_PIXEL)
+    # DIST_LABEL_PIXEL numbers the room pixels 1..n in scan order: look up each one's room
+    lookup = np.concatenate([[0], rooms[rooms > 0]])
+    out = rooms.copy()
+    grow = free & (rooms == 0) & (dist <= reach)
+    out[grow] = lookup[nearest[grow]]
+    return out
+
+
+def door_gap(barrier: np.ndarray, sector: np.ndarray, *, max_depth: float) -> np.ndarray:
+    """(H, W) bool: the opening in ``barrier`` (walls and windows) that a door's swing ``sector``
+    stands in — the barrier closed along rows and along columns over the sector's size, in a window
+    around the sector, kept in the pieces that touch the sector and are at most ``max_depth`` px
+    deep across the wall line (deeper pieces are a small room between two walls, closed over)."""
+    import cv2
+
+    h, w = barrier.shape
+    x0, y0 = np.floor(sector.min(0)).astype(int)
+    x1, y1 = np.ceil(sector.max(0)).astype(int)
+    size = int(max(x1 - x0, y1 - y0))
+    pad = size + 4
+    ax0, ay0, ax1, ay1 = max(0, x0 - pad), max(0, y0 - pad), min(w, x1 + pad), min(h, y1 + pad)
+    out = np.zeros((h, w), bool)
+    if ax1 <= ax0 or ay1 <= ay0:
+        return out
+    crop = barrier[ay0:ay1, ax0:ax1].astype(np.uint8)
+    near = np.zeros_like(crop)
+    cv2.fillPoly(near, [np.round(sector - [ax0, ay0]).astype(np.int32)], 1)
+    near = cv2.dilate(near, np.ones((5, 5), np.uint8))
+    length = int(1.3 * size) | 1
+    best = None
+    for axis, kernel in ((0, np.ones((1, length), np.uint8)), (1, np.ones((length, 1), np.uint8))):
+        closed = cv2.morphologyEx(crop, cv2.MORPH_CLOSE, kernel) & (1 - crop)
+        n, labels, stats, _ = cv2.connectedComponentsWithStats(closed, connectivity=4)
+        depth = stats[:, cv2.CC_STAT_HEIGHT if axis == 0 else cv2.CC_STAT_WIDTH]
+        touching = [k for k in np.unique(labels[(near > 0) & (labels > 0)]) if depth[k] <= max_depth]
+        piece = np.isin(labels, touching) & (labels > 0)
+        # of the two directions, the gap is the one with more of its band beside the sector
+        score = int((piece & (near > 0)).sum())
+        if touching and (best is None or score > best[0]):
+            best = (score, piece)
+    if best is not None:
+        out[ay0:ay1, ax0:ax1] = best[1]
+    return out
