@@ -1,11 +1,18 @@
-"""Table III on our data: room, door and intersection nodes, names and door adjacency.
+"""Table III on our data, per drawing-style family, with what each segmenter was tuned on beside it.
 
-    python benchmarks/topology.py [--segmenters classical,cefrn] [--n 50] [--residential 20]
-                                  [--ocr rapidocr] [--ocr-cache DIR] [--weights cefrn=FOLDER,...]
+    python benchmarks/topology.py [--segmenters classical,unet] [--n 50] [--residential 20]
+                                  [--families 6] [--ocr rapidocr] [--ocr-cache DIR] [--weights unet=FOLDER,...]
 
-Synthetic hospital (and residential) plans come from test seed 777 (never used for tuning; tuning
-used TUNING_SEEDS). R3D test plans (53) are scored on rooms and doors derived from their labels; R3D has
-no corridor truth, so predicted corridors are scored as rooms there.
+Sets (each row of the tables says whether the segmenter was tuned or trained on it, or it was held out):
+- ``hospital``, ``residential``: the generator's two presets, test seed 777;
+- ``varied-FAMILY``: plans of the ``varied`` style with that wall family, test seed 777;
+- ``r3d``: R3D test (53 real plans; rooms and doors derived from its labels; R3D has no corridor truth,
+  so predicted corridors count as rooms there);
+- ``cvc-val``: the CVC-FP plans of the families kept for validation (never trained on);
+- ``simp-lab``: a real office floor drawn as an occupancy map, with its room segmentation.
+Where a set has truth room labels, rooms are also matched by overlap (IoU >= 0.5): recall and precision.
+Seeds: test seed 777 is never used for tuning or training (classical was tuned on TUNING_SEEDS, the
+networks trained on seed 1000).
 
 Results are kept per segmenter in benchmarks/results/topology.json (a run replaces only the
 segmenters it ran), and benchmarks/results/topology.md is written from all of them. ``--ocr-cache``
@@ -21,18 +28,33 @@ import pickle
 import time
 from pathlib import Path
 
-from floortopo.datasets import R3D
+import numpy as np
+
+from floortopo.datasets import CVCFP, R3D
 from floortopo.datasets.truth import truth_map_from_labels
-from floortopo.evaluate import TopologyScore, score_maps
+from floortopo.evaluate import RegionScore, TopologyScore, score_maps, score_regions
 from floortopo.pipeline import Pipeline
 from floortopo.synth import generate_plan
+from floortopo.synth.styles import WALL_FAMILIES
 
 RESULTS = Path(__file__).parent / "results"
+DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 TEST_SEED = 777
 TUNING_SEEDS = (5000, 6000, 8000, 9100, 9200, 9300, 9400, 9500, 9600)  # what the classical segmenter was tuned on
 TARGETS = "rooms >= 99 %, doors >= 98 %, intersections >= 95 %, FP <= 2 %, names >= 95 %, adjacency >= 97 %"
-SETS = {"hospital": "synthetic hospital plans", "residential": "synthetic residential plans (no targets set)",
-        "r3d": "R3D test (rooms and doors only)"}
+#: what each segmenter was tuned or trained on, as set names (prefixes match: "varied-" is every family)
+TUNED_ON = {
+    "classical": ("hospital", "residential"),
+    # the shipped unet: R3D train, CVC-FP's training families, the presets and the varied style's wall
+    # families but outline-fill, all at seed 1000 (see floortopo/weights/unet/config.json)
+    "unet": ("hospital", "residential", "varied-filled", "varied-grey", "varied-coloured", "varied-hatched",
+             "varied-outline", "varied-hairline", "varied-faint"),
+    "cefrn": (), "unetpp": (),  # R3D train only: every set here is held out
+}
+SET_NAMES = {"hospital": "synthetic hospital plans (preset)", "residential": "synthetic residential plans (preset)",
+             "r3d": "R3D test (rooms and doors only)", "cvc-val": "CVC-FP validation families (IIb, Ic)",
+             "simp-lab": "SIMP lab floor, occupancy map (real)",
+             **{f"varied-{f}": f"varied style, {f} walls" for f in WALL_FAMILIES}}
 
 
 class CachedOcr:
@@ -55,50 +77,86 @@ class CachedOcr:
         return self.ocr.read_region(*args, **kwargs)
 
 
-def plans(kind: str, n: int, r3d_root: Path):
-    """(image, truth map, corridors-as-rooms) for one benchmark set."""
+def plans(kind: str, n: int, data: Path):
+    """(image, truth map or None, corridors-as-rooms, truth room labels or None) for one set."""
+    from floortopo.imageio import load_image
+
     if kind == "r3d":
-        for sample in R3D(r3d_root, split="test"):
-            yield sample.image, truth_map_from_labels(sample), True
-        return
-    for i in range(n):
-        plan = generate_plan(kind, seed=TEST_SEED, index=i)
-        yield plan.image, plan.map, False
+        for sample in R3D(data / "r3d", split="test"):
+            yield sample.image, truth_map_from_labels(sample), True, sample.rooms
+    elif kind == "cvc-val":
+        for sample in CVCFP(data / "cvc-fp", split="val"):
+            yield sample.image, sample.map, True, sample.rooms
+    elif kind == "simp-lab":
+        folder = data / "real-dev" / "simp-lab-floor"
+        yield load_image(folder / "Map.png"), None, True, load_image(folder / "roomseg.png")[:, :, 0].astype(np.int32)
+    elif kind.startswith("varied-"):
+        for i in range(n):
+            plan = generate_plan("varied", seed=TEST_SEED, index=i, family=kind[len("varied-"):])
+            yield plan.image, plan.map, False, None
+    else:
+        for i in range(n):
+            plan = generate_plan(kind, seed=TEST_SEED, index=i)
+            yield plan.image, plan.map, False, None
 
 
-def run_set(pipe: Pipeline, kind: str, n: int, r3d_root: Path) -> dict:
-    total, count, t0 = TopologyScore(), 0, time.perf_counter()
-    for image, truth, corridors_as_rooms in plans(kind, n, r3d_root):
-        pred = pipe.run(image).map
+def run_set(pipe: Pipeline, kind: str, n: int, data: Path) -> dict:
+    total, regions, count, t0 = TopologyScore(), RegionScore(), 0, time.perf_counter()
+    for image, truth, corridors_as_rooms, labels in plans(kind, n, data):
+        result = pipe.run(image)
+        pred = result.map
         if corridors_as_rooms:
             for node in pred.nodes:
                 if node["kind"] == "corridor":
                     node["kind"] = "room"
-        total.add(score_maps(pred, truth))
+        if truth is not None:
+            total.add(score_maps(pred, truth))
+        if labels is not None:
+            regions.add(score_regions(result.rooms, labels))
         count += 1
-    return {**total.as_dict(), "plans": count, "s_per_plan": round((time.perf_counter() - t0) / max(1, count), 2)}
+    out = {**total.as_dict(), "plans": count, "s_per_plan": round((time.perf_counter() - t0) / max(1, count), 2)}
+    if regions.truth:
+        out["regions"] = {"truth": regions.truth, "predicted": regions.predicted, "matched": regions.matched}
+    return out
+
+
+def held_out(segmenter: str, kind: str) -> str:
+    tuned = TUNED_ON.get(segmenter)
+    if tuned is None:
+        return "?"
+    return "tuned" if kind in tuned else "held out"
 
 
 def render(raw: dict) -> str:
-    lines = ["# Topology (Table III on our data)", "",
-             f"Synthetic plans: seed {TEST_SEED} (test seed; tuning used seeds {', '.join(map(str, TUNING_SEEDS))}). Targets for `classical` on the "
-             f"hospital set: {TARGETS}. Times: seconds per plan on 2 cores, OCR included (whole-plan OCR from the cache where a run used one; runs that shared the cores with others read slower).", "",
-             "## Summary (TP %; intersections also FP %)", "",
-             "| segmenter | set | plans | rooms | doors | intersections | inters. FP | names | adjacency | s/plan |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["# Topology (Table III on our data), per drawing-style family", "",
+             f"Synthetic plans: seed {TEST_SEED} (a test seed: `classical` was tuned on seeds "
+             f"{', '.join(map(str, TUNING_SEEDS))}, the networks trained on seed 1000). The column *tuning* says "
+             "whether the segmenter was tuned or trained on plans of that set's family (other seeds) or the set "
+             "was held out: only held-out rows measure how a segmenter generalises. Targets for `classical` on "
+             f"the hospital set: {TARGETS}. Times: seconds per plan on 2 cores, OCR included (whole-plan OCR "
+             "from the cache where a run used one).", "",
+             "## Summary (TP %; intersections also FP %; rooms by overlap: recall / precision at IoU 0.5)", "",
+             "| segmenter | set | tuning | plans | rooms | doors | intersections | inters. FP | names | adjacency | "
+             "rooms by IoU R / P | s/plan |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     fmt = lambda v: "-" if v is None else f"{v:.1f}"  # noqa: E731
     for name, sets in raw.items():
         for kind, d in sets.items():
-            if kind in SETS:
-                p = TopologyScore.from_dict(d).percentages()
-                lines.append(f"| {name} | {kind} | {d['plans']} | {fmt(p['rooms'])} | {fmt(p['doors'])} | {fmt(p['intersections'])} | "
-                             f"{fmt(p['intersection_fp'])} | {fmt(p['names'])} | {fmt(p['adjacency'])} | "
-                             f"{d['s_per_plan']} |")
+            if kind not in SET_NAMES:
+                continue
+            p = TopologyScore.from_dict(d).percentages()
+            r = d.get("regions")
+            iou = "-" if not r else (f"{100 * r['matched'] / r['truth']:.1f} / "
+                                     f"{100 * r['matched'] / max(1, r['predicted']):.1f}")
+            lines.append(f"| {name} | {kind} | {held_out(name, kind)} | {d['plans']} | {fmt(p['rooms'])} | "
+                         f"{fmt(p['doors'])} | {fmt(p['intersections'])} | {fmt(p['intersection_fp'])} | "
+                         f"{fmt(p['names'])} | {fmt(p['adjacency'])} | {iou} | {d['s_per_plan']} |")
     for name, sets in raw.items():
         lines += ["", f"## `{name}`", "", f"Command: `{sets['command']}`"]
         for kind, d in sets.items():
-            if kind in SETS:
-                lines += ["", f"### {SETS[kind]}: {d['plans']} plans", "", TopologyScore.from_dict(d).table()]
+            if kind in SET_NAMES and TopologyScore.from_dict(d).rooms.truth:
+                lines += ["", f"### {SET_NAMES[kind]}: {d['plans']} plans ({held_out(name, kind)})", "",
+                          TopologyScore.from_dict(d).table()]
     return "\n".join(lines) + "\n"
 
 
@@ -106,27 +164,36 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--segmenters", default="classical")
     ap.add_argument("--weights", default="", help="name=FOLDER,... for networks trained outside the package")
-    ap.add_argument("--n", type=int, default=50)
+    ap.add_argument("--n", type=int, default=50, help="hospital preset plans (0: none)")
+    ap.add_argument("--residential", type=int, default=20, help="residential preset plans (0: none)")
+    ap.add_argument("--families", type=int, default=6, help="varied plans per wall family (0: none)")
+    ap.add_argument("--real", action="store_true", default=True, help="R3D test, CVC-FP validation, SIMP lab")
+    ap.add_argument("--no-real", dest="real", action="store_false")
     ap.add_argument("--ocr", default="rapidocr")
     ap.add_argument("--ocr-cache", help="folder for cached whole-plan OCR texts")
-    ap.add_argument("--residential", type=int, default=20, help="residential plans too (0: none)")
-    ap.add_argument("--r3d", default=str(Path(__file__).resolve().parents[2] / "shared" / "data" / "r3d"))
+    ap.add_argument("--data", default=str(DATA))
     args = ap.parse_args()
+    data = Path(args.data)
     weights = dict(w.split("=", 1) for w in args.weights.split(",") if w)
     json_path = RESULTS / "topology.json"
     ran = {}
+    sets = [("hospital", args.n), ("residential", args.residential)]
+    sets += [(f"varied-{f}", args.families) for f in WALL_FAMILIES]
+    if args.real and data.is_dir():
+        sets += [("r3d", 1), ("cvc-val", 1), ("simp-lab", 1)]
     for name in args.segmenters.split(","):
         params = {"weights": weights[name]} if name in weights else {}
         pipe = Pipeline.from_config(segmenter=name, ocr=args.ocr, segmenter_params=params)
         if args.ocr_cache:
             pipe.ocr = CachedOcr(pipe.ocr, Path(args.ocr_cache))
         command = (f"python benchmarks/topology.py --segmenters {name} --n {args.n} --residential {args.residential} "
-                   f"--ocr {args.ocr}")
+                   f"--families {args.families} --ocr {args.ocr}" + ("" if args.real else " --no-real"))
         result = {"command": command}
-        for kind, n in (("hospital", args.n), ("residential", args.residential), ("r3d", 1)):
-            if n and (kind != "r3d" or Path(args.r3d).is_dir()):
-                result[kind] = run_set(pipe, kind, n, Path(args.r3d))
-                print(name, kind, "\n" + TopologyScore.from_dict(result[kind]).table(), flush=True)
+        for kind, n in sets:
+            if n:
+                result[kind] = run_set(pipe, kind, n, data)
+                print(name, kind, held_out(name, kind), "\n" + TopologyScore.from_dict(result[kind]).table(),
+                      result[kind].get("regions", ""), flush=True)
         ran[name] = result
     RESULTS.mkdir(exist_ok=True)  # read just before writing, so runs of other segmenters in parallel are kept
     raw = {**(json.loads(json_path.read_text()) if json_path.is_file() else {}), **ran}

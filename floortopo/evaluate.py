@@ -162,3 +162,54 @@ def _greedy(pairs) -> dict:
 
 def _norm(name) -> str:
     return "".join(str(name).lower().split()) if name else ""
+
+
+@dataclass
+class RegionScore:
+    """Rooms matched by overlap: a predicted region and a truth room match one-to-one when their
+    intersection over union is at least ``min_iou`` (CVC-FP's and the room-segmentation literature's
+    protocol)."""
+
+    truth: int = 0
+    predicted: int = 0
+    matched: int = 0
+
+    def add(self, other: "RegionScore") -> None:
+        self.truth += other.truth
+        self.predicted += other.predicted
+        self.matched += other.matched
+
+    @property
+    def recall(self) -> float | None:
+        return self.matched / self.truth if self.truth else None
+
+    @property
+    def precision(self) -> float | None:
+        return self.matched / self.predicted if self.predicted else None
+
+
+def score_regions(pred: np.ndarray, truth: np.ndarray, *, min_iou: float = 0.5, min_area: int = 50) -> RegionScore:
+    """Match the labelled regions of ``pred`` (a map's room labels, 0 none) against the truth room
+    labels ``truth`` (same shape) by IoU; regions under ``min_area`` px do not count on either side.
+    With ``min_iou`` above 0.5 each region can overlap at most one other that far, so the matching
+    is one-to-one without a search."""
+    from .errors import ConfigError
+
+    pred, truth = np.asarray(pred), np.asarray(truth)
+    if pred.shape != truth.shape:
+        raise ConfigError(f"predicted labels {pred.shape} and truth labels {truth.shape} differ in shape")
+    if not 0.5 <= min_iou <= 1:
+        raise ConfigError(f"min_iou must be in [0.5, 1] for a one-to-one matching, got {min_iou!r}")
+    p_area = np.bincount(pred.ravel())
+    t_area = np.bincount(truth.ravel())
+    p_ok = np.flatnonzero(p_area >= min_area)
+    t_ok = np.flatnonzero(t_area >= min_area)
+    p_ok, t_ok = p_ok[p_ok > 0], t_ok[t_ok > 0]
+    both = (pred > 0) & (truth > 0)
+    span = int(truth.max()) + 1
+    keys, inter = np.unique(pred[both].astype(np.int64) * span + truth[both], return_counts=True)
+    matched = 0
+    for p, t, n in zip(keys // span, keys % span, inter):
+        if p_area[p] >= min_area and t_area[t] >= min_area and n / (p_area[p] + t_area[t] - n) >= min_iou:
+            matched += 1
+    return RegionScore(len(t_ok), len(p_ok), matched)

@@ -69,3 +69,47 @@ def test_open_dataset_and_bad_kind(synth_dir):
         open_dataset("r3e:/x")
     with pytest.raises(DatasetError):
         open_dataset("synth:/definitely/not/here")
+
+
+def test_cvcfp_doors_are_wall_gaps_between_rooms(data_dir):
+    """CVC-FP doors are swing sectors; the loader makes them the gap in the wall they stand in, so
+    the derived truth map has doors joining two rooms."""
+    from floortopo.classes import DOOR, WALL
+    from floortopo.datasets import CVCFP
+
+    ds = CVCFP(data_dir / "cvc-fp")
+    assert len(ds) == 81 and len(CVCFP(data_dir / "cvc-fp", split="val")) + len(CVCFP(data_dir / "cvc-fp", split="train")) == 81
+    s = ds[ds.ids.index("10")]
+    assert s.mask.shape == s.image.shape[:2]
+    assert (s.mask == WALL).mean() > 0.02 and (s.mask == DOOR).any()
+    rooms = s.map.nodes_of("room")
+    assert len(rooms) == 12  # the plan's 12 Room polygons
+    doors = s.map.nodes_of("door")
+    assert len(doors) >= 6 and all(len(d["rooms"]) == 2 for d in doors)
+
+
+def test_cvcfp_door_gap_of_a_drawn_sector():
+    """A wall with a 40 px gap and a quarter-circle sector hinged at one jamb: the gap, no more."""
+    from floortopo.datasets.cvcfp import door_gap
+
+    barrier = np.zeros((200, 300), bool)
+    barrier[100:110, 20:120] = True
+    barrier[100:110, 160:280] = True
+    theta = np.linspace(0, np.pi / 2, 12)
+    sector = np.vstack([[120, 110], np.c_[120 + 40 * np.cos(theta), 110 + 40 * np.sin(theta)]])
+    gap = door_gap(barrier, sector, max_depth=25)
+    ys, xs = np.nonzero(gap)
+    assert xs.min() == 120 and xs.max() == 159 and ys.min() == 100 and ys.max() == 109
+
+
+def test_cvcfp_rooms_grow_to_their_walls():
+    from floortopo.datasets.cvcfp import grow_rooms
+
+    rooms = np.zeros((20, 40), np.int32)
+    rooms[5:15, 5:15] = 1
+    rooms[5:15, 25:35] = 2
+    free = np.ones_like(rooms, bool)
+    free[:, 19:21] = False  # a wall between them
+    grown = grow_rooms(rooms, free, reach=3)
+    assert grown[10, 17] == 1 and grown[10, 22] == 2  # up to the wall on each side
+    assert grown[10, 19] == 0 and grown[0, 0] == 0  # not into the wall, not beyond reach

@@ -401,3 +401,39 @@ def test_label_rooms_drops_rooms_far_smaller_than_the_median_as_a_larger_min_are
     want_labels, want = label_rooms(free, min_area=450)
     assert [r.area for r in want] == [2500, 10000]
     assert got == want and np.array_equal(got_labels, want_labels)
+
+
+# -- graph stages on truth masks of every drawing-style family ---------------------------------------
+
+
+@pytest.mark.parametrize("family", __import__("floortopo.synth.styles", fromlist=["x"]).WALL_FAMILIES)
+def test_build_map_on_truth_masks_of_every_wall_family(family):
+    """Fed the exact class mask, the graph stages find the rooms and doors whatever the walls look
+    like: bands 4-25 px, single lines 1-3 px, outer walls of their own thickness."""
+    from floortopo.evaluate import TopologyScore, score_maps
+    from floortopo.synth import generate_plan
+
+    total = TopologyScore()
+    for i in range(2):
+        plan = generate_plan("varied", seed=4100, index=i, family=family)
+        total.add(score_maps(build_map(plan.mask).map, plan.map))
+    assert total.rooms.tp >= 0.95 * total.rooms.truth, total.as_dict()
+    assert total.doors.tp >= 0.95 * total.doors.truth, total.as_dict()
+    assert total.rooms.fp <= 0.05 * total.rooms.truth, total.as_dict()
+
+
+@pytest.mark.parametrize("wall, exterior", [(10, 5), (4, 12), (1, 6), (16, 6)])
+def test_build_map_keeps_every_room_when_the_outer_wall_has_its_own_thickness(wall, exterior):
+    """Outer walls half or twice the inner ones, hairline partitions inside a thick shell: no
+    plan-level collapse (a collapse to a few rooms was seen on another generator's plans)."""
+    from dataclasses import replace
+
+    from floortopo.evaluate import score_maps
+    from floortopo.synth import generate_plan, plan_rng
+    from floortopo.synth.styles import sample_style
+
+    base = sample_style(plan_rng("varied", 4200, 0), family="filled" if wall > 3 else "hairline")
+    look = replace(base, wall=float(wall), exterior=float(exterior), scale=1.0, skew=0.0)
+    plan = generate_plan("varied", seed=4200, index=0, look=look)
+    score = score_maps(build_map(plan.mask).map, plan.map)
+    assert score.rooms.tp >= 0.9 * score.rooms.truth and score.rooms.fp == 0, score.as_dict()

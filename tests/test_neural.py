@@ -12,7 +12,7 @@ from floortopo.segment.neural import weights as wio  # noqa: E402
 from floortopo.segment.neural.losses import recall_loss, recall_weights, supervised_loss  # noqa: E402
 
 TINY = {"cefrn": dict(base=4, depth=3), "unetpp": dict(base=4, depth=3), "unet3p": dict(base=4, cat=4),
-        "dfpr": {}, "deeplabv3p": dict(layers=(1, 1, 1, 1))}
+        "dfpr": {}, "deeplabv3p": dict(layers=(1, 1, 1, 1)), "unet": dict(base=4, depth=3)}
 
 
 @pytest.mark.parametrize("name", sorted(MODELS))
@@ -306,3 +306,43 @@ def test_shipped_cefrn_finds_r3d_walls(data_dir):
     grey = (sample.image * 0.35).astype(np.uint8)  # the same plan on dark grey paper, as some R3D plans are
     pred = to_paper_classes(create_segmenter("cefrn").segment(grey))
     assert scores(confusion(pred, sample.paper_mask))["iou"][1] > 0.7
+
+
+def test_training_data_sources_keep_their_own_validation_and_weights():
+    from floortopo.segment.neural.train import load_training_data
+
+    data = load_training_data("synth:varied-hairline+faint:4@3,synth:hospital:2")
+    (name_a, w_a, train_a, val_a), (name_b, w_b, train_b, val_b) = data.sources
+    assert (w_a, w_b) == (3.0, 1.0) and len(train_a) == 3 and len(val_a) == 1 and len(val_b) == 1
+    assert set(train_a + val_a).isdisjoint(train_b + val_b)
+    rng = np.random.default_rng(0)
+    picks = data.pick(rng, 400)
+    assert set(picks) <= set(train_a + train_b)  # never a validation plan
+    share_a = np.isin(picks, train_a).mean()
+    assert 0.65 < share_a < 0.85  # weight 3 of 4
+    for mask in data.masks:
+        assert set(np.unique(mask)) <= {0, 1, 2}  # the paper's classes: windows are openings
+
+
+def test_training_data_rejects_bad_specs():
+    from floortopo.segment.neural.train import load_training_data
+
+    with pytest.raises(ConfigError, match="weight"):
+        load_training_data("synth:hospital:2@heavy")
+    with pytest.raises(ConfigError, match="STYLE"):
+        load_training_data("synth:hospital-hairline:2")
+    with pytest.raises(ConfigError, match="r3d:PATH"):
+        load_training_data("pictures:here")
+
+
+def test_segmenter_works_at_its_max_side_and_answers_at_full_size(tmp_path):
+    """A network trained at a working resolution sees large plans brought down to it; the class map
+    comes back at the plan's own size."""
+    model = create_model("unet", base=4, depth=3).eval()
+    wio.save(model, tmp_path, name="unet", extra={"max_side": 64})
+    seg = create_segmenter("unet", weights=str(tmp_path), runtime="torch")
+    seen = []
+    real = seg._predict_all
+    seg._predict_all = lambda rgbs, batch: seen.extend(r.shape for r in rgbs) or real(rgbs, batch)
+    out = seg.segment(np.full((100, 200, 3), 255, np.uint8))
+    assert out.shape == (100, 200) and seen == [(32, 64, 3)]

@@ -30,11 +30,12 @@ def plan_rng(style: str, seed: int, index: int, attempt: int = 0) -> np.random.G
     return np.random.default_rng(np.random.SeedSequence([int(seed), int(index), STYLES.index(style), attempt]))
 
 
-def generate_plan(style: str, seed: int, index: int = 0, *, family: str | None = None) -> Plan:
+def generate_plan(style: str, seed: int, index: int = 0, *, family: str | None = None, look=None) -> Plan:
     """One plan; the same (style, seed, index, family) gives the same plan, byte for byte.
 
     ``family`` (``varied`` only) fixes how walls are drawn: one of
-    :data:`floortopo.synth.styles.WALL_FAMILIES`; by default it is sampled too.
+    :data:`floortopo.synth.styles.WALL_FAMILIES`; by default it is sampled too. ``look`` (``varied``
+    only) replaces the sampled :class:`~floortopo.synth.styles.DrawStyle` altogether.
 
     Examples
     --------
@@ -52,10 +53,10 @@ def generate_plan(style: str, seed: int, index: int = 0, *, family: str | None =
         raise UnknownComponentError("plan style", style, STYLES)
     if not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ConfigError(f"seed must be a non-negative integer, got {seed!r}")
-    if family is not None and style != "varied":
-        raise ConfigError(f"family applies to the 'varied' style only, got style {style!r}")
+    if (family is not None or look is not None) and style != "varied":
+        raise ConfigError(f"family and look apply to the 'varied' style only, got style {style!r}")
     if style == "varied":
-        return _varied_plan(seed, index, family)
+        return _varied_plan(seed, index, family, look)
     make = hospital_layout if style == "hospital" else residential_layout
     for attempt in range(MAX_ATTEMPTS):  # rare layouts leave a room with no wall long enough for a door
         rng = plan_rng(style, seed, index, attempt)
@@ -70,7 +71,7 @@ def generate_plan(style: str, seed: int, index: int = 0, *, family: str | None =
     return Plan(f"{style}_{seed}_{index:04d}", image, mask, fmap)
 
 
-def _varied_plan(seed: int, index: int, family: str | None) -> Plan:
+def _varied_plan(seed: int, index: int, family: str | None, given=None) -> Plan:
     """A hospital or residential layout, some with a corner cut away, at a sampled scale, drawn in a
     sampled :class:`~floortopo.synth.styles.DrawStyle`."""
     from .hospital import hospital_layout
@@ -81,6 +82,7 @@ def _varied_plan(seed: int, index: int, family: str | None) -> Plan:
     for attempt in range(MAX_ATTEMPTS):
         rng = plan_rng("varied", seed, index, attempt)
         look = sample_style(rng, family=family)
+        look = given if given is not None else look
         make = hospital_layout if rng.random() < 0.6 else residential_layout
         # laid out at the presets' scale with the wall it will have once scaled
         layout = make(rng, wall=look.wall / look.scale)
