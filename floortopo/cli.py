@@ -44,6 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--config", help="pipeline config: a .toml/.json file or a preset (default, no-ocr, fast)")
     p.add_argument("--overlay", help="also write an overlay picture (PNG)")
     p.add_argument("--timings", action="store_true", help="print per-stage seconds to stderr")
+    p.add_argument("--scale", type=float, help="metres per pixel (default: read off printed room sizes, if any)")
     p.set_defaults(func=_map)
 
     p = sub.add_parser("segment", help="floor plan image to a class-index mask PNG",
@@ -86,6 +87,21 @@ def build_parser() -> argparse.ArgumentParser:
                    help="cpu recipe: share of crops cut from whole plans resized to 512x512 (default 0)")
     p.set_defaults(func=_train)
 
+    p = sub.add_parser("route", help="a route and spoken-style directions between two places on a map",
+                       description="Route over a map (floortopo.map/1 JSON) or a building (TOML listing floor "
+                                   "maps and the stairs and lifts between them). Places: a node id, a room "
+                                   "name or number, 'FLOOR: name' in a building; the goal may be nearest:wc, "
+                                   "nearest:lift, nearest:stairs or nearest:exit.")
+    p.add_argument("map", help="MAP.json or BUILDING.toml")
+    p.add_argument("--from", dest="start", required=True, help="where the route starts")
+    p.add_argument("--to", dest="goal", required=True, help="where it ends")
+    p.add_argument("--json", action="store_true", help="print the route as JSON instead of text")
+    p.add_argument("--overlay", help="also draw the route over the plan (PNG; needs --image)")
+    p.add_argument("--image", help="the plan image, for --overlay")
+    p.add_argument("--step-free", action="store_true", help="avoid stairs")
+    p.add_argument("--scale", type=float, help="metres per pixel (overrides the map's own scale)")
+    p.set_defaults(func=_route)
+
     p = sub.add_parser("segmenters", help="list the available segmenters")
     p.add_argument("--json", action="store_true", help="print [{name, params, weights, description}] as JSON")
     p.set_defaults(func=_segmenters)
@@ -105,7 +121,7 @@ def _map(args) -> int:
         raise ConfigError(f"output must end in one of {', '.join(MAP_SUFFIXES)}, got {args.output!r}")
     if args.overlay and not args.overlay.lower().endswith(".png"):
         raise ConfigError(f"--overlay must be a .png path, got {args.overlay!r}")
-    pipeline = Pipeline.from_config(args.config, segmenter=args.segmenter, ocr=args.ocr)
+    pipeline = Pipeline.from_config(args.config, segmenter=args.segmenter, ocr=args.ocr, scale=args.scale)
     result = pipeline.run(args.image)
     picture = result.overlay() if args.overlay else None  # everything is computed before anything is written
     result.save(args.output)
@@ -189,6 +205,47 @@ def _segmenters(args) -> int:
     else:
         for item in items:
             print(f"{item['name']:<12} {item['description']}")
+    return 0
+
+
+def _route(args) -> int:
+    import json
+    from pathlib import Path
+
+    from .config import check_scale
+    from .errors import ConfigError
+
+    if args.overlay and not (args.overlay.lower().endswith(".png") and args.image):
+        raise ConfigError("--overlay needs a .png path and --image PLAN (the picture to draw the route on)")
+    scale = check_scale(args.scale, "--scale") if args.scale is not None else None
+    if Path(args.map).suffix.lower() == ".toml":
+        from .navigation.building import load_building, route_building
+
+        if scale is not None or args.overlay:
+            raise ConfigError("--scale and --overlay apply to one map; a building file gives each floor's scale")
+        result = route_building(load_building(args.map), args.start, args.goal, step_free=args.step_free)
+        fmap = None
+    else:
+        from .mapschema import read_map
+        from .navigation import route
+
+        fmap = read_map(args.map)
+        result = route(fmap, args.start, args.goal, step_free=args.step_free, m_per_px=scale)
+    picture = None
+    if args.overlay:
+        from .imageio import load_image
+        from .render import route_overlay
+
+        image = load_image(args.image)
+        if image.shape[:2] != (fmap.height, fmap.width):
+            raise ConfigError(f"--image is {image.shape[1]}x{image.shape[0]} px but the map is of a "
+                              f"{fmap.width}x{fmap.height} plan")
+        picture = route_overlay(image, fmap, result.path)
+    print(json.dumps(result.to_dict(), indent=1) if args.json else result.text())
+    if picture is not None:
+        from .imageio import save_png
+
+        save_png(args.overlay, picture)
     return 0
 
 

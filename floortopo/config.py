@@ -36,8 +36,11 @@ class PipelineConfig:
     ocr_params: dict = field(default_factory=dict)
     ocr_reread: bool = True  # read rooms left without a name once more, enlarged 2x (small labels)
     graph: GraphOptions = field(default_factory=GraphOptions)
+    scale: float | None = None  # metres per pixel, when known; else read off printed room sizes
 
     def with_overrides(self, **changes) -> "PipelineConfig":
+        if changes.get("scale") is not None:
+            changes["scale"] = check_scale(changes["scale"])
         return replace(self, **{k: v for k, v in changes.items() if v is not None})
 
 
@@ -58,6 +61,15 @@ def load_config(source=None) -> PipelineConfig:
             return _from_dict(_read(path), str(path))
         raise UnknownComponentError("preset", text, PRESETS)
     raise ConfigError(f"expected a config dict, preset name or .toml/.json path, got {type(source).__name__}")
+
+
+def check_scale(value, what: str = "scale") -> float:
+    """A scale in metres per pixel: a positive finite number."""
+    import math
+
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+        raise ConfigError(f"{what} must be metres per pixel, a number > 0, got {value!r}")
+    return float(value)
 
 
 def _read(path: Path) -> dict:
@@ -84,6 +96,8 @@ def _from_dict(doc: dict, where: str) -> PipelineConfig:
             raise ConfigError(f"{where}: {key!r} must be a name (string), got {kwargs[key]!r}")
     if "ocr_reread" in kwargs and not isinstance(kwargs["ocr_reread"], bool):
         raise ConfigError(f"{where}: 'ocr_reread' must be true or false, got {kwargs['ocr_reread']!r}")
+    if "scale" in kwargs:
+        kwargs["scale"] = check_scale(kwargs["scale"], f"{where}: 'scale'")
     for key in ("segmenter_params", "ocr_params"):
         if key in kwargs and not isinstance(kwargs[key], dict):
             raise ConfigError(f"{where}: {key!r} must be a table, got {kwargs[key]!r}")

@@ -16,9 +16,14 @@ from .errors import SchemaError
 
 FORMAT = "floortopo.map/1"
 NODE_KINDS = ("room", "corridor", "door", "opening", "intersection")
-EDGE_KINDS = ("indoor", "branch", "trunk")
+#: indoor: room-door; branch: door-intersection; trunk: intersection-intersection; along: door-door,
+#: consecutive doors down one corridor chain (a walk between them need not go round by an intersection)
+EDGE_KINDS = ("indoor", "branch", "trunk", "along")
 OPENING_TYPES = ("window", "entrance")
 SPACE_KINDS = ("room", "corridor")
+#: where a map's scale came from: given by the user, read off room dimension text, a dimension line
+#: or a scale bar, or known (a synthetic plan's truth)
+SCALE_SOURCES = ("user", "dimension-text", "dimension-line", "scale-bar", "truth")
 
 
 @dataclass
@@ -39,6 +44,12 @@ class FloorMap:
     edges: list[dict] = field(default_factory=list)
     units: str = "px"
     meta: dict = field(default_factory=dict)  # free-form facts about the plan (a synthetic plan's style)
+    scale: dict | None = None  # {"m_per_px", "source" (SCALE_SOURCES), "confidence" (0-1)}, when known
+
+    @property
+    def m_per_px(self) -> float | None:
+        """Metres per pixel, or None when the map has no scale."""
+        return float(self.scale["m_per_px"]) if self.scale else None
 
     # -- building -------------------------------------------------------------------------
     def add_node(self, node: dict) -> None:
@@ -70,6 +81,8 @@ class FloorMap:
         }
         if self.meta:
             doc["meta"] = self.meta
+        if self.scale:
+            doc["scale"] = self.scale
         return doc
 
     @classmethod
@@ -82,6 +95,7 @@ class FloorMap:
             edges=[dict(e) for e in doc["edges"]],
             units=doc.get("units", "px"),
             meta=dict(doc.get("meta", {})),
+            scale=dict(doc["scale"]) if doc.get("scale") else None,
         )
 
     def to_json(self, *, indent: int | None = 1) -> str:
@@ -128,6 +142,8 @@ def validate(doc: dict) -> None:
         raise SchemaError(f"units must be 'px', got {doc.get('units')!r}")
     if not isinstance(doc.get("meta", {}), dict):
         raise SchemaError(f"'meta' must be an object, got {doc.get('meta')!r}")
+    if doc.get("scale") is not None:
+        _check_scale(doc["scale"])
     nodes, edges = doc.get("nodes"), doc.get("edges")
     if not isinstance(nodes, list) or not isinstance(edges, list):
         raise SchemaError("'nodes' and 'edges' must be lists")
@@ -141,6 +157,16 @@ def validate(doc: dict) -> None:
                 raise SchemaError(f"node {node['id']!r}: 'rooms' names {room!r}, which is not a room or corridor")
     for i, edge in enumerate(edges):
         _check_edge(i, edge, kinds)
+
+
+def _check_scale(scale) -> None:
+    if not isinstance(scale, dict) or not (_is_number(scale.get("m_per_px")) and scale["m_per_px"] > 0):
+        raise SchemaError(f"'scale' must be {{'m_per_px': number > 0, 'source': ..., 'confidence': 0-1}}, got {scale!r}")
+    if scale.get("source") not in SCALE_SOURCES:
+        raise SchemaError(f"scale source must be one of {', '.join(SCALE_SOURCES)}, got {scale.get('source')!r}")
+    conf = scale.get("confidence", 1.0)
+    if not (_is_number(conf) and 0 <= conf <= 1):
+        raise SchemaError(f"scale confidence must be a number in [0, 1], got {conf!r}")
 
 
 def _is_size(v) -> bool:

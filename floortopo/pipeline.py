@@ -104,7 +104,16 @@ class Pipeline:
             texts = merge_texts(texts, more)
             topo = build_map(classes, texts, self.config.graph)
         timings["ocr_reread"] = time.perf_counter() - t0
+        topo.map.scale = self._scale(topo.map, texts)
         return MapResult(topo.map, classes, texts, rgb, topo.rooms, timings)
+
+    def _scale(self, fmap, texts) -> dict | None:
+        """The user's scale, else the one the plan's printed room sizes give (None without either)."""
+        from .graph.scale import scale_from_room_sizes
+
+        if self.config.scale:
+            return {"m_per_px": self.config.scale, "source": "user", "confidence": 1.0}
+        return scale_from_room_sizes(fmap, texts)
 
     def _reread_unnamed(self, rgb, fmap, *, limit: int = 12) -> list:
         from .graph.semantic import text_role

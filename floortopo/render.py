@@ -28,7 +28,7 @@ def overlay(image: np.ndarray, fmap: FloorMap, *, rooms: np.ndarray | None = Non
     lw = max(1, int(round(2 * scale)))
     pos = {n["id"]: (n["x"], n["y"]) for n in fmap.nodes if "x" in n}
     for e in fmap.edges:
-        if e["source"] in pos and e["target"] in pos:
+        if e["kind"] in COLOURS and e["source"] in pos and e["target"] in pos:  # the paper's three kinds
             p, q = (tuple(int(round(v)) for v in pos[k]) for k in (e["source"], e["target"]))
             cv2.line(out, p, q, COLOURS[e["kind"]], lw, cv2.LINE_AA)
     for n in fmap.nodes:
@@ -43,4 +43,22 @@ def overlay(image: np.ndarray, fmap: FloorMap, *, rooms: np.ndarray | None = Non
         if n["kind"] in ("room", "corridor") and n.get("name"):
             cv2.putText(out, n["name"][:24], (c[0] + r + 2, c[1] - r), cv2.FONT_HERSHEY_SIMPLEX, 0.4 * scale,
                         (20, 20, 20), max(1, int(scale)), cv2.LINE_AA)
+    return out
+
+
+def route_overlay(image: np.ndarray, fmap: FloorMap, path) -> np.ndarray:
+    """The map's overlay with a route drawn over it: a thick line along ``path`` (node ids), the
+    start in green and the goal in red."""
+    import cv2
+
+    out = overlay(image, fmap)
+    pos = {n["id"]: (int(round(n["x"])), int(round(n["y"]))) for n in fmap.nodes if "x" in n}
+    points = np.array([pos[p] for p in path if p in pos], np.int32)
+    if len(points) == 0:
+        return out
+    scale = max(1.0, max(image.shape[:2]) / 1200)
+    cv2.polylines(out, [points], False, (255, 255, 255), int(round(9 * scale)), cv2.LINE_AA)
+    cv2.polylines(out, [points], False, (120, 0, 200), int(round(5 * scale)), cv2.LINE_AA)
+    for p, colour in ((points[0], (0, 170, 0)), (points[-1], (220, 0, 0))):
+        cv2.circle(out, tuple(int(v) for v in p), int(round(10 * scale)), colour, -1, cv2.LINE_AA)
     return out

@@ -106,7 +106,7 @@ def test_intersections_inside_corridors(samples):
         for node in s.map.nodes_of("intersection"):
             assert corridor.buffer(1).contains(Point(node["x"], node["y"])), (s.id, node["id"])
             # corridors are at least 36 px wide at the presets' scale; varied plans are drawn scaled
-            scale = s.map.meta.get("style", {}).get("px_per_m", 50) / 50
+            scale = s.map.meta.get("style", {}).get("scale", 1.0)
             assert node["tol"] >= 36 * scale - 1
         trunk = [e for e in s.map.edges if e["kind"] == "trunk"]
         assert len(trunk) >= 1

@@ -139,6 +139,7 @@ def _intersection_nodes(fmap, graphs) -> dict:
 
 def _door_nodes(fmap, doors, ids, corridor_labels, graphs, inter_ids) -> None:
     chains = {label: _chain_points(g) for label, g in graphs.items()}
+    along = {}  # (corridor, chain) -> [(position along the chain, door id, door centre)]
     for d in doors:
         nid = add_door_node(fmap, d, ids.__getitem__)
         if d.kind != "door":
@@ -148,25 +149,54 @@ def _door_nodes(fmap, doors, ids, corridor_labels, graphs, inter_ids) -> None:
             if space["kind"] == "room":
                 fmap.add_edge(ids[r], nid, "indoor", float(np.hypot(space["x"] - d.centre[0], space["y"] - d.centre[1])))
             elif r in graphs:
-                for end in _nearest_intersections(graphs[r], chains[r], d.centre):
+                ends, chain, s = _nearest_intersections(graphs[r], chains[r], d.centre)
+                for end in ends:
                     ex, ey = graphs[r].nodes[end]
                     fmap.add_edge(nid, inter_ids[(r, end)], "branch", float(np.hypot(ex - d.centre[0], ey - d.centre[1])))
+                along.setdefault((r, chain), []).append((s, nid, d.centre))
+    add_along_edges(fmap, along)
+
+
+def add_along_edges(fmap, placements: dict) -> None:
+    """``along`` edges between doors that follow each other along one corridor chain.
+
+    ``placements`` maps a chain to its doors as ``(position along the chain, door id, (x, y))``;
+    a chain key of the form ``(corridor, None)`` (a corridor with no chain to follow) joins every
+    pair of its doors. A walk from one door to the next down a corridor then takes one edge, not a
+    detour to the chain's end and back. Length: the distance along the chain (one walks down the
+    corridor's middle, not from wall to wall past each door), or for doors with no chain the
+    straight line between them; at least 1 px."""
+    for (_, chain), items in placements.items():
+        items = sorted(items)
+        pairs = list(zip(items, items[1:])) if chain is not None else \
+            [(a, b) for i, a in enumerate(items) for b in items[i + 1:]]
+        for (sa, a, pa), (sb, b, pb) in pairs:
+            if a != b:
+                length = abs(sb - sa) if chain is not None else float(np.hypot(pb[0] - pa[0], pb[1] - pa[1]))
+                fmap.add_edge(a, b, "along", max(1.0, length))
 
 
 def _chain_points(g):
-    """All of a corridor graph's edge polylines as one (N, 2) array, with each point's edge index."""
+    """All of a corridor graph's edge polylines as one (N, 2) array, with each point's edge index
+    and its distance along its edge from the edge's start."""
     if not g.edges:
         return None
-    points = np.concatenate([np.asarray(e[3], float).reshape(-1, 2) for e in g.edges])
-    edge_of = np.repeat(np.arange(len(g.edges)), [len(e[3]) for e in g.edges])
-    return points, edge_of
+    polys = [np.asarray(e[3], float).reshape(-1, 2) for e in g.edges]
+    points = np.concatenate(polys)
+    edge_of = np.repeat(np.arange(len(g.edges)), [len(p) for p in polys])
+    arc = np.concatenate([np.r_[0.0, np.cumsum(np.hypot(*np.diff(p, axis=0).T))] for p in polys])
+    return points, edge_of, arc
 
 
-def _nearest_intersections(g, chains, point) -> list[int]:
-    """The two ends of the corridor chain nearest the door (one if the corridor has one node);
+def _nearest_intersections(g, chains, point):
+    """The two ends of the corridor chain nearest the door (one if the corridor has one node), that
+    chain's index (None when the corridor has no chain) and the door's position along it;
     ``chains`` is :func:`_chain_points` of ``g``."""
     if not g.edges:
-        return [int(np.argmin([np.hypot(x - point[0], y - point[1]) for x, y in g.nodes]))] if g.nodes else []
-    points, edge_of = chains
-    a, b, _, _ = g.edges[edge_of[np.argmin(np.hypot(*(points - np.asarray(point, float)).T))]]
-    return [a] if a == b else [a, b]
+        if not g.nodes:
+            return [], None, 0.0
+        return [int(np.argmin([np.hypot(x - point[0], y - point[1]) for x, y in g.nodes]))], None, 0.0
+    points, edge_of, arc = chains
+    k = int(np.argmin(np.hypot(*(points - np.asarray(point, float)).T)))
+    a, b, _, _ = g.edges[edge_of[k]]
+    return ([a] if a == b else [a, b]), int(edge_of[k]), float(arc[k])

@@ -99,7 +99,7 @@ def _varied_plan(seed: int, index: int, family: str | None, given=None) -> Plan:
     image, mask, labels, matrix = scan(drawing.image, drawing.mask, drawing.labels, look, rng)
     fmap = truth_map(layout, drawing, labels, matrix)
     fmap.meta["style"] = {"family": look.family, "wall": look.wall, "exterior": look.exterior,
-                          "px_per_m": round(50 * look.scale, 1)}
+                          "scale": round(look.scale, 4), "px_per_m": round(drawing.px_per_m, 2)}
     return Plan(f"varied-{look.family}_{seed}_{index:04d}", image, mask, fmap)
 
 

@@ -29,6 +29,7 @@ class Drawing:
     name_boxes: dict = field(default_factory=dict)  # space index -> (x0, y0, x1, y1) of its name lines
     anchors: dict = field(default_factory=dict)  # space index -> (x, y) where the name is centred
     text_boxes: dict = field(default_factory=dict)  # space index -> box of all its text lines
+    px_per_m: float | None = None  # the scale printed dimensions were computed at, where any were
 
 
 def _fx(points) -> np.ndarray:
@@ -218,6 +219,7 @@ def _texts(drawing: Drawing, layout: Layout, ink, rng, blocked) -> None:
     base = int(rng.integers(12, 20))
     units = ("metric", "imperial", None)[rng.integers(3)]
     scale = rng.uniform(40, 60)  # px per metre, for dimension text
+    drawing.px_per_m = scale
     placed = []
     for k, space in enumerate(layout.spaces):
         if space.kind == "room" and units and rng.random() < 0.6 and space.name_lines:
@@ -381,8 +383,8 @@ def _stairs(img, inner, ink, rng, taken) -> None:
     taken.append(flight)
 
 
-def _margins(img, layout: Layout, ink, rng) -> None:
-    """Dimension lines, a north arrow and a title outside the building."""
+def _margins(img, layout: Layout, ink, rng, *, px_per_m: float = 50.0) -> None:
+    """Dimension lines (labelled in metres at ``px_per_m``), a north arrow and a title outside the building."""
     from PIL import Image, ImageDraw
 
     x0, y0, x1, y1 = ops.unary_union([s.polygon for s in layout.spaces]).bounds
@@ -397,7 +399,7 @@ def _margins(img, layout: Layout, ink, rng) -> None:
         for a, b in zip(ticks, ticks[1:]):
             pen.line([(a, y - 5), (a, y + 5)], fill=ink, width=1)
             if b - a > 40:
-                pen.text(((a + b) / 2 - 12, y - 16), f"{(b - a) / 50:.2f}", fill=ink, font=small)
+                pen.text(((a + b) / 2 - 12, y - 16), f"{(b - a) / px_per_m:.2f}", fill=ink, font=small)
         pen.line([(ticks[-1], y - 5), (ticks[-1], y + 5)], fill=ink, width=1)
     if rng.random() < 0.6 and x1 + 45 < layout.width:
         cx, cy = layout.width - 30, 30

@@ -188,7 +188,8 @@ def draw_styled(layout: Layout, rng, style: DrawStyle) -> Drawing:
     blocked = [z for z in (_swing_zone(op, layout) for op in layout.openings if op.kind != "window") if z is not None]
     for op in layout.openings:
         _opening(img, op, layout, style)
-    drawing = Drawing(img, mask, labels)
+    # one scale for every printed length: about 50 px a metre at the presets' size, a little off
+    drawing = Drawing(img, mask, labels, px_per_m=float(50 * style.scale * rng.uniform(0.9, 1.1)))
     _texts(drawing, layout, style, rng, blocked)
     from shapely.geometry import box
 
@@ -197,7 +198,7 @@ def draw_styled(layout: Layout, rng, style: DrawStyle) -> Drawing:
         _furniture(img, layout, style.ink, rng, taken, density=style.furniture)
     _lifts(img, layout, style)
     if style.margins:
-        _margins(img, layout, style.ink, rng)
+        _margins(img, layout, style.ink, rng, px_per_m=drawing.px_per_m)
     if style.grid:
         _column_grid(img, layout, style, rng)
     if style.title_block:
@@ -300,16 +301,22 @@ def _texts(drawing: Drawing, layout: Layout, style: DrawStyle, rng, blocked) -> 
     from shapely.geometry import box
 
     pil = Image.fromarray(drawing.image)
+    from shapely.geometry import box as rect
+
     from .render import _dimension_text
 
     placed = []
-    px_per_m = rng.uniform(40, 60) * style.scale  # the presets draw about 50 px a metre
+    px_per_m = drawing.px_per_m
     units = ("metric", "imperial")[rng.integers(2)]
     for k, space in enumerate(layout.spaces):
         if style.upper:
             space.name_lines = [t.upper() for t in space.name_lines]
         if space.kind == "room" and rng.random() < 0.4 and space.name_lines:
-            space.extra_lines = [_dimension_text(space.polygon, px_per_m, units, rng)]
+            # room sizes are printed as measured inside the walls, as estate agents and architects do
+            ys, xs = np.nonzero(drawing.labels == k + 1)
+            if xs.size:
+                inside = rect(xs.min(), ys.min(), xs.max() + 1, ys.max() + 1)
+                space.extra_lines = [_dimension_text(inside, px_per_m, units, rng)]
         lines = _block_lines(space)
         if not lines:
             continue

@@ -21,6 +21,8 @@ def truth_map(layout, drawing, labels: np.ndarray, matrix: np.ndarray) -> FloorM
         return [pt(p) for p in list(coords)[:-1]]
 
     fmap = FloorMap(layout.width, layout.height)
+    if drawing.px_per_m and any(s.extra_lines for s in layout.spaces):  # the scale the printed sizes imply
+        fmap.scale = {"m_per_px": round(1 / drawing.px_per_m, 6), "source": "truth", "confidence": 1.0}
     areas = np.bincount(labels.ravel(), minlength=len(layout.spaces) + 1)
     ids, counters = {}, {"room": 0, "corridor": 0}
     for k, space in enumerate(layout.spaces):
@@ -35,6 +37,8 @@ def truth_map(layout, drawing, labels: np.ndarray, matrix: np.ndarray) -> FloorM
             node["holes"] = [ring(r.coords) for r in poly.interiors]
         if space.number:
             node["number"] = space.number
+        if space.extra_lines:
+            node["dimension_text"] = space.extra_lines[0]
         if k in drawing.name_boxes:
             x0, y0, x1, y1 = drawing.name_boxes[k]
             corners = np.array([pt(p) for p in ((x0, y0), (x1, y0), (x1, y1), (x0, y1))])
@@ -54,8 +58,11 @@ def truth_map(layout, drawing, labels: np.ndarray, matrix: np.ndarray) -> FloorM
 
 
 def _openings(fmap, layout, ids, pt) -> None:
+    from ..graph.topology import add_along_edges
+
     net = layout.corridors
     counts = {"door": 0, "opening": 0}
+    along = {}
     for op in layout.openings:
         kind = "door" if op.kind == "door" else "opening"
         nid = f"{kind}:{counts[kind]}"
@@ -72,10 +79,13 @@ def _openings(fmap, layout, ids, pt) -> None:
             if layout.spaces[s].kind == "room":
                 fmap.add_edge(ids[s], nid, "indoor", _dist((x, y), _anchor(fmap, ids[s])))
         if any(layout.spaces[s].kind == "corridor" for s in op.spaces):
-            edge = min(net.edges, key=lambda e: LineString([net.nodes[e[0]], net.nodes[e[1]]]).distance(
+            k, edge = min(enumerate(net.edges), key=lambda e: LineString([net.nodes[e[1][0]], net.nodes[e[1][1]]]).distance(
                 Point(*op.centre)))
             for end in edge[:2]:
                 fmap.add_edge(nid, f"intersection:{end}", "branch", _dist(op.centre, net.nodes[end]))
+            line = LineString([net.nodes[edge[0]], net.nodes[edge[1]]])
+            along.setdefault((0, k), []).append((line.project(Point(*op.centre)), nid, (x, y)))
+    add_along_edges(fmap, along)
 
 
 def _anchor(fmap, nid):
