@@ -87,6 +87,45 @@ def build_parser() -> argparse.ArgumentParser:
                    help="cpu recipe: share of crops cut from whole plans resized to 512x512 (default 0)")
     p.set_defaults(func=_train)
 
+    p = sub.add_parser("batch", help="map many plans into a folder (resumable; failures recorded)",
+                       description="Map every plan of INPUTS (files, folders, globs) into OUT: one map per plan, "
+                                   "names mirroring the inputs'. Plans mapped before with the same configuration "
+                                   "are skipped (--force redoes them); OUT/summary.csv lists every plan. Exit "
+                                   "status 1 when any plan failed.")
+    p.add_argument("inputs", nargs="+", help="plan images, folders or glob patterns")
+    p.add_argument("-o", "--output", required=True, help="output folder")
+    p.add_argument("--workers", type=int, default=1, help="plans mapped at once (default 1)")
+    p.add_argument("--engine", default="local", help="local (a process pool, default) or dask")
+    p.add_argument("--scheduler", help="dask scheduler address (default: a local cluster of --workers)")
+    p.add_argument("--config", help="pipeline config: a .toml/.json file or a preset")
+    p.add_argument("--segmenter", help="segmenter name")
+    p.add_argument("--ocr", help="OCR backend")
+    p.add_argument("--overlay", action="store_true", help="also write <name>_overlay.png")
+    p.add_argument("--force", action="store_true", help="map every plan again")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_batch)
+
+    p = sub.add_parser("export", help="a map in another format: GeoJSON, GraphML or an IMDF-style archive",
+                       description="Convert a map (floortopo.map/1 JSON) by the output's extension: .geojson and "
+                                   ".graphml (pixel coordinates), .imdf.zip (IMDF-style units, openings, amenities "
+                                   "and one level, in metres; needs a scale; WGS 84 with --origin).")
+    p.add_argument("map", help="MAP.json")
+    p.add_argument("-o", "--output", required=True, help="OUT.geojson, OUT.graphml or OUT.imdf.zip")
+    p.add_argument("--scale", type=float, help="metres per pixel (overrides the map's own)")
+    p.add_argument("--origin", help="LON,LAT of the plan's top-left corner (IMDF georeference; write --origin=LON,LAT "
+                                    "when LON is negative)")
+    p.add_argument("--rotation", type=float, default=0.0, help="degrees clockwise from north to the plan's up")
+    p.set_defaults(func=_export)
+
+    p = sub.add_parser("view", help="a self-contained HTML page of a map over its plan",
+                       description="Write one HTML file (no external URL; opens offline) with the plan, the map "
+                                   "in SVG, a room search, a room list for screen readers and routes between "
+                                   "two picked rooms.")
+    p.add_argument("map", help="MAP.json")
+    p.add_argument("--image", required=True, help="the plan the map was made from")
+    p.add_argument("-o", "--output", required=True, help="output page (.html)")
+    p.set_defaults(func=_view)
+
     p = sub.add_parser("route", help="a route and spoken-style directions between two places on a map",
                        description="Route over a map (floortopo.map/1 JSON) or a building (TOML listing floor "
                                    "maps and the stairs and lifts between them). Places: a node id, a room "
@@ -205,6 +244,63 @@ def _segmenters(args) -> int:
     else:
         for item in items:
             print(f"{item['name']:<12} {item['description']}")
+    return 0
+
+
+def _batch(args) -> int:
+    from .batch import map_plans
+
+    rows = map_plans(args.inputs, args.output, config=args.config,
+                     overrides={"segmenter": args.segmenter, "ocr": args.ocr}, workers=args.workers,
+                     engine=args.engine, scheduler=args.scheduler, overlay=args.overlay, force=args.force,
+                     progress=not args.quiet)
+    counts = {s: sum(r["status"] == s for r in rows) for s in ("mapped", "skipped", "failed")}
+    print(f"{args.output}: " + ", ".join(f"{v} {k}" for k, v in counts.items()) + f"; see {args.output}/summary.csv")
+    return 1 if counts["failed"] else 0
+
+
+def _export(args) -> int:
+    import json
+
+    from .config import check_scale
+    from .errors import ConfigError
+    from .exports import to_geojson, to_graphml, write_imdf
+    from .imageio import write_atomic
+    from .mapschema import read_map
+
+    fmap = read_map(args.map)
+    if args.scale is not None:
+        fmap.scale = {"m_per_px": check_scale(args.scale, "--scale"), "source": "user", "confidence": 1.0}
+    out = args.output.lower()
+    if out.endswith(".imdf.zip"):
+        origin = None
+        if args.origin:
+            try:
+                origin = tuple(float(v) for v in args.origin.split(","))
+            except ValueError:
+                origin = ()
+            if len(origin) != 2 or not (-180 <= origin[0] <= 180 and -90 <= origin[1] <= 90):
+                raise ConfigError(f"--origin must be LON,LAT in degrees, got {args.origin!r}")
+        write_imdf(fmap, args.output, origin=origin, rotation=args.rotation)
+    elif out.endswith(".geojson"):
+        write_atomic(args.output, json.dumps(to_geojson(fmap), indent=1).encode("utf-8"))
+    elif out.endswith(".graphml"):
+        write_atomic(args.output, to_graphml(fmap).encode("utf-8"))
+    else:
+        raise ConfigError(f"output must end in .geojson, .graphml or .imdf.zip, got {args.output!r}")
+    print(f"wrote {args.output}")
+    return 0
+
+
+def _view(args) -> int:
+    from pathlib import Path
+
+    from .imageio import load_image
+    from .mapschema import read_map
+    from .viewer import write_html
+
+    write_html(read_map(args.map), load_image(args.image), args.output, title=Path(args.map).stem)
+    print(f"wrote {args.output}")
     return 0
 
 

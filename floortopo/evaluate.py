@@ -92,13 +92,20 @@ def _pct(a: int, b: int) -> str:
     return "-" if p is None else f"{p:.1f}"
 
 
-def score_maps(pred: FloorMap, truth: FloorMap) -> TopologyScore:
-    """Table III counts for one plan."""
+def match_nodes(pred: FloorMap, truth: FloorMap) -> dict:
+    """``{predicted node id: truth node id}`` for the rooms and doors that match (the matching
+    :func:`score_maps` counts)."""
+    p_rooms, t_rooms = pred.nodes_of("room"), truth.nodes_of("room")
+    p_doors, t_doors = pred.nodes_of("door"), truth.nodes_of("door")
+    rooms = _match_rooms(p_rooms, t_rooms)
+    doors = _match_points(p_doors, t_doors, lambda t: max(float(t.get("width", 0) or 0), 12.0))
+    return {**{p_rooms[i]["id"]: t_rooms[j]["id"] for i, j in rooms.items()},
+            **{p_doors[i]["id"]: t_doors[j]["id"] for i, j in doors.items()}}
+
+
+def _match_rooms(p_rooms: list, t_rooms: list) -> dict:
     from shapely.geometry import Point, Polygon
 
-    score = TopologyScore()
-    t_rooms = truth.nodes_of("room")
-    p_rooms = pred.nodes_of("room")
     polys = [Polygon(r["polygon"]).buffer(0) if len(r.get("polygon", [])) >= 3 else None for r in t_rooms]
     pairs = []
     for i, p in enumerate(p_rooms):
@@ -106,7 +113,15 @@ def score_maps(pred: FloorMap, truth: FloorMap) -> TopologyScore:
         for j, (t, poly) in enumerate(zip(t_rooms, polys)):
             if poly is not None and poly.contains(pt):
                 pairs.append((float(np.hypot(p["x"] - t["x"], p["y"] - t["y"])), i, j))
-    room_match = _greedy(pairs)
+    return _greedy(pairs)
+
+
+def score_maps(pred: FloorMap, truth: FloorMap) -> TopologyScore:
+    """Table III counts for one plan."""
+    score = TopologyScore()
+    t_rooms = truth.nodes_of("room")
+    p_rooms = pred.nodes_of("room")
+    room_match = _match_rooms(p_rooms, t_rooms)
     score.rooms = Counts(len(t_rooms), len(room_match), len(p_rooms) - len(room_match))
     for i, j in room_match.items():
         truth_name = t_rooms[j].get("name")
