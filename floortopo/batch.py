@@ -101,7 +101,16 @@ def map_one(job: Job, out: str, config, overlay: bool) -> dict:
     except Exception as exc:  # noqa: BLE001 -- one bad plan, whatever broke, must not end the batch
         row["error"] = f"{type(exc).__name__}: {exc}"
     row["seconds"] = round(time.perf_counter() - t0, 2)
+    row["peak_mib"] = _peak_mib()  # the worker's peak so far (returned, not in summary.csv)
     return row
+
+
+def _peak_mib() -> float:
+    import resource
+    import sys
+
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # KiB on Linux, bytes on macOS
+    return round(peak / (1024 * 1024 if sys.platform == "darwin" else 1024), 1)
 
 
 def _single_thread() -> None:
@@ -154,7 +163,7 @@ def map_plans(inputs, out, *, config=None, overrides: dict | None = None, worker
     for job in jobs:
         if not force and same_config and _up_to_date(job, out, config_file, overlay):
             rows[job.image] = {"plan": job.image, "status": "skipped", "rooms": "", "doors": "", "seconds": 0,
-                               "error": ""}
+                               "error": "", "peak_mib": 0.0}
         else:
             todo.append(job)
     write_atomic(stamp_path, json.dumps(stamp).encode())
@@ -216,7 +225,8 @@ def _write_summary(path: Path, rows: list) -> None:
     from .imageio import write_atomic
 
     buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=["plan", "status", "rooms", "doors", "seconds", "error"])
+    writer = csv.DictWriter(buf, fieldnames=["plan", "status", "rooms", "doors", "seconds", "error"],
+                            extrasaction="ignore")
     writer.writeheader()
     writer.writerows(rows)
     write_atomic(path, buf.getvalue().encode("utf-8"))
