@@ -346,3 +346,22 @@ def test_segmenter_works_at_its_max_side_and_answers_at_full_size(tmp_path):
     seg._predict_all = lambda rgbs, batch: seen.extend(r.shape for r in rgbs) or real(rgbs, batch)
     out = seg.segment(np.full((100, 200, 3), 255, np.uint8))
     assert out.shape == (100, 200) and seen == [(32, 64, 3)]
+
+
+def test_turned_crops_keep_the_mask_on_the_drawing():
+    """A crop turned by a random angle turns its truth with it: wall pixels stay on dark ink."""
+    from dataclasses import replace
+
+    from floortopo.classes import to_paper_classes
+    from floortopo.segment.neural.train import RECIPES, _sample
+    from floortopo.synth import generate_plan
+
+    plan = generate_plan("hospital", seed=11, index=0)
+    rec = replace(RECIPES["cpu"], rotate_share=1.0, scale=(1.0, 1.0))
+    rng = np.random.default_rng(3)
+    for _ in range(6):
+        image, mask, _ = _sample(rng, plan.image, to_paper_classes(plan.mask), None, rec)
+        assert image.shape == (256, 256, 3) and mask.shape == (256, 256)
+        lum = image.mean(axis=2)
+        if (mask == 1).sum() > 200:
+            assert lum[mask == 1].mean() < lum[mask == 0].mean() - 60

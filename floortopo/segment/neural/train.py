@@ -38,6 +38,7 @@ class Recipe:
     precision: str = "fp32"  # "fp32" or "bf16" (autocast)
     scale: tuple[float, float] = (1.0, 1.0)  # each axis resized by a random factor in this range
     resize512_share: float = 0.0  # share of native-mode crops cut from the whole plan resized to 512x512
+    rotate_share: float = 0.0  # share of crops turned by a random angle (plans are not all drawn square)
 
 
 RECIPES = {
@@ -171,8 +172,11 @@ def _sample(rng, image, mask, rooms, recipe: Recipe):
         rooms = None if rooms is None else np.pad(rooms, ((0, ph), (0, pw)))
         h, w = mask.shape
     y, x = _crop_corner(rng, mask, s, recipe.door_focus)
-    image, mask = image[y:y + s, x:x + s], mask[y:y + s, x:x + s]
-    rooms = None if rooms is None else rooms[y:y + s, x:x + s]
+    if recipe.rotate_share > 0 and rng.random() < recipe.rotate_share:
+        image, mask, rooms = _turned_crop(image, mask, rooms, y, x, s, float(rng.uniform(-45, 45)))
+    else:
+        image, mask = image[y:y + s, x:x + s], mask[y:y + s, x:x + s]
+        rooms = None if rooms is None else rooms[y:y + s, x:x + s]
     k = int(rng.integers(4))
     flip = rng.random() < 0.5
     out = []
@@ -182,6 +186,29 @@ def _sample(rng, image, mask, rooms, recipe: Recipe):
             continue
         a = np.rot90(a, k)
         out.append(np.ascontiguousarray(a[:, ::-1] if flip else a))
+    return out
+
+
+def _turned_crop(image, mask, rooms, y: int, x: int, s: int, angle: float):
+    """The s-px crop at (y, x) turned ``angle`` degrees about its centre, cut from a window wide enough
+    that no corner comes from outside the plan where the plan goes on (paper fills the rest)."""
+    import cv2
+
+    pad = int(np.ceil(s * 0.21)) + 1  # (sqrt(2) - 1) / 2 of the side, either way
+    h, w = mask.shape
+    y0, x0, y1, x1 = y - pad, x - pad, y + s + pad, x + s + pad
+    src = (max(0, y0), max(0, x0), min(h, y1), min(w, x1))
+    out = []
+    for a, fill in ((image, 255), (mask, 0), (rooms, 0)):
+        if a is None:
+            out.append(None)
+            continue
+        win = np.full((y1 - y0, x1 - x0) + a.shape[2:], fill, a.dtype)
+        win[src[0] - y0:src[2] - y0, src[1] - x0:src[3] - x0] = a[src[0]:src[2], src[1]:src[3]]
+        m = cv2.getRotationMatrix2D(((x1 - x0) / 2, (y1 - y0) / 2), angle, 1.0)
+        flags = cv2.INTER_LINEAR if a is image else cv2.INTER_NEAREST
+        turned = cv2.warpAffine(win, m, (x1 - x0, y1 - y0), flags=flags, borderValue=(fill,) * 3 if a.ndim == 3 else fill)
+        out.append(np.ascontiguousarray(turned[pad:pad + s, pad:pad + s]))
     return out
 
 
@@ -203,7 +230,8 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
           val_every: int = 200, seed: int = 0, resume: bool = False, threads: int | None = None,
           model_args: dict | None = None, progress: bool = True, device: str = "cpu",
           max_minutes: float | None = None, precision: str | None = None, lr: float | None = None,
-          restart: bool = False, resize512_share: float | None = None, log=print) -> Path:
+          restart: bool = False, resize512_share: float | None = None, rotate_share: float | None = None,
+          log=print) -> Path:
     """Train ``model_name`` and write checkpoints under ``out`` (``model.safetensors`` +
     ``config.json`` + ``optimizer.pt`` + ``state.json``), a CSV log and a plot. Returns ``out``.
 
@@ -213,7 +241,8 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
     cycle at the resumed step (a warm restart, SGDR-style) that ends at ``steps``; without it a resumed
     run goes on along the cycle it was on (``state.json`` keeps the cycle's start and peak).
     ``resize512_share`` overrides the share of crops cut from whole plans resized to 512x512 (the
-    paper's test protocol) instead of native-scale ones."""
+    paper's test protocol) instead of native-scale ones; ``rotate_share`` the share turned by a random
+    angle (-45 to 45 degrees, on top of the quarter turns and flips every crop gets)."""
     import torch
 
     from . import create_model
@@ -232,10 +261,11 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
         if not lr > 0:
             raise ConfigError(f"lr must be > 0, got {lr!r}")
         rec = replace(rec, lr=lr)
-    if resize512_share is not None:
-        if not 0 <= resize512_share <= 1:
-            raise ConfigError(f"resize512_share must be in [0, 1], got {resize512_share!r}")
-        rec = replace(rec, resize512_share=resize512_share)
+    for name, share in (("resize512_share", resize512_share), ("rotate_share", rotate_share)):
+        if share is not None:
+            if not 0 <= share <= 1:
+                raise ConfigError(f"{name} must be in [0, 1], got {share!r}")
+            rec = replace(rec, **{name: share})
     if threads:
         torch.set_num_threads(threads)
     torch.manual_seed(seed)
