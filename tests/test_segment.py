@@ -290,3 +290,38 @@ def test_classical_finds_faint_blurred_outline_walls_and_their_doors():
     assert iou > 0.85, iou
     for box in doors:
         assert (out[box] == 2).mean() > 0.6, f"the door at {box} was missed"
+
+
+def test_auto_keeps_the_map_that_holds_together():
+    """Of a segmenter that sees nothing and one that sees the plan, auto keeps the second's class
+    map, whichever comes first; of two equally good ones, the first."""
+    from floortopo.segment.auto import AutoSegmenter
+    from floortopo.segment.base import Segmenter
+    from floortopo.synth import generate_plan
+
+    plan = generate_plan("hospital", seed=4700, index=0)
+
+    class Blind(Segmenter):
+        name = "blind"
+
+        def _segment(self, rgb):
+            return np.zeros(rgb.shape[:2], np.uint8)
+
+    class Oracle(Segmenter):
+        name = "oracle"
+
+        def _segment(self, rgb):
+            return plan.mask.copy()
+
+    for order in ((Blind(), Oracle()), (Oracle(), Blind())):
+        auto = AutoSegmenter(candidates=order)
+        assert np.array_equal(auto.segment(plan.image), plan.mask) and auto.last_choice == "oracle"
+    twin = Oracle()
+    twin.name = "twin"
+    auto = AutoSegmenter(candidates=(Oracle(), twin))
+    auto.segment(plan.image)
+    assert auto.last_choice == "oracle"
+    with pytest.raises(ConfigError, match="candidates"):
+        AutoSegmenter(candidates=("auto",)).segment(plan.image)
+    with pytest.raises(ConfigError, match="margin"):
+        AutoSegmenter(candidates=(Oracle(),), margin=-1).segment(plan.image)

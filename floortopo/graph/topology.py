@@ -200,3 +200,15 @@ def _nearest_intersections(g, chains, point):
     k = int(np.argmin(np.hypot(*(points - np.asarray(point, float)).T)))
     a, b, _, _ = g.edges[edge_of[k]]
     return ([a] if a == b else [a, b]), int(edge_of[k]), float(arc[k])
+
+
+def joined_spaces(fmap) -> int:
+    """How many spaces the largest set joined by doors holds: the part of the map one can walk around."""
+    import networkx as nx
+
+    g = nx.Graph()
+    g.add_nodes_from(n["id"] for n in fmap.nodes if n["kind"] in ("room", "corridor"))
+    for d in fmap.nodes_of("door"):
+        if len(d.get("rooms", ())) == 2:
+            g.add_edge(*d["rooms"])
+    return max((len(c) for c in nx.connected_components(g)), default=0)
