@@ -61,7 +61,7 @@ def test_run_maps_a_synthetic_plan(plan, result):
     assert score.doors.tp >= 0.8 * score.doors.truth
     assert len(result.map.nodes_of("corridor")) >= 1 and result.map.nodes_of("intersection")
     kinds = {e["kind"] for e in result.map.edges}
-    assert kinds == {"indoor", "branch", "trunk"}
+    assert kinds == {"indoor", "branch", "trunk", "along"}
     assert result.segmentation.shape == plan.mask.shape
     assert isinstance(result.graph, nx.Graph) and result.graph.number_of_nodes() == len(result.map.nodes)
     assert {"segment", "ocr", "rooms", "intersections"} <= set(result.timings)
