@@ -1,12 +1,12 @@
 """Per-stage time and peak memory of the pipeline on plans from 0.25 to 16 megapixels.
 
-    python benchmarks/stage_timing.py [--sizes 0.25,1,4,16] [--segmenter classical] [--repeats 5]
+    python benchmarks/stage_timing.py [--sizes 0.25,1,4,16] [--segmenter classical] [--ocr none] [--repeats 5]
 
 Each size runs in a fresh process (so peak RSS is that run's): a synthetic hospital plan is scaled
-to the size, segmented, then mapped (OCR off: it is timed by the OCR benchmark of its own), ``repeats``
-times; each stage's time is its median over the runs (one run varies by a third on a busy machine).
+to the size, segmented, read (``--ocr rapidocr``: the whole-plan pass and the re-read of unnamed
+rooms, timed apart) and mapped, ``repeats`` times; each stage's time is its median over the runs (one run varies by a third on a busy machine).
 The graph stages' target is <= 100 ms per megapixel on 2 cores, growing linearly.
-Writes benchmarks/results/stage_timing.md.
+Writes benchmarks/results/stage_timing.md (every run kept in stage_timing.json; a run replaces its own).
 """
 
 from __future__ import annotations
@@ -25,12 +25,12 @@ import json, resource, sys, time
 import cv2, numpy as np
 from floortopo.pipeline import Pipeline
 from floortopo.synth import generate_plan
-mp, segmenter, repeats = float(sys.argv[1]), sys.argv[2], int(sys.argv[3])
+mp, segmenter, repeats, ocr = float(sys.argv[1]), sys.argv[2], int(sys.argv[3]), sys.argv[4]
 plan = generate_plan("hospital", seed=4242)
 h, w = plan.mask.shape
 scale = (mp * 1e6 / (h * w)) ** 0.5
 image = cv2.resize(plan.image, (int(w * scale), int(h * scale)), interpolation=cv2.INTER_LINEAR)
-pipe = Pipeline.from_config(segmenter=segmenter, ocr="none")
+pipe = Pipeline.from_config(segmenter=segmenter, ocr=ocr)
 pipe.run(cv2.resize(plan.image, (w // 2, h // 2)))  # imports and first-call costs out of the way
 runs = []
 for _ in range(repeats):
@@ -49,10 +49,11 @@ def main() -> None:
     ap.add_argument("--sizes", default="0.25,1,4,16")
     ap.add_argument("--segmenter", default="classical")
     ap.add_argument("--repeats", type=int, default=5, help="runs per size; stage times are their medians")
+    ap.add_argument("--ocr", default="none", help="OCR backend (default none: the graph stages' own protocol)")
     args = ap.parse_args()
     rows = []
     for mp in args.sizes.split(","):
-        out = subprocess.run([sys.executable, "-c", CHILD, mp, args.segmenter, str(args.repeats)], capture_output=True, text=True)
+        out = subprocess.run([sys.executable, "-c", CHILD, mp, args.segmenter, str(args.repeats), args.ocr], capture_output=True, text=True)
         if out.returncode != 0:
             raise SystemExit(out.stderr)
         row = json.loads(out.stdout.strip().splitlines()[-1])
@@ -60,18 +61,33 @@ def main() -> None:
         rows.append(row)
         print(f"{row['mp']:.2f} MP: segment {row['segment']:.2f} s, graph {row['graph']:.2f} s "
               f"({row['graph'] / row['mp'] * 1000:.0f} ms/MP), peak {row['peak_mib']:.0f} MiB")
-    lines = ["# Per-stage time and peak memory", "",
-             f"`python benchmarks/stage_timing.py --sizes {args.sizes} --segmenter {args.segmenter} "
-             f"--repeats {args.repeats}`; one fresh process per size, 2-core machine, OCR off. Times in ms, "
-             f"each the median of {args.repeats} runs; graph = sum of the graph stages.", "",
-             "| MP | segment | " + " | ".join(GRAPH_STAGES) + " | graph | graph ms/MP | peak RSS MiB | room nodes |",
-             "|---" * (len(GRAPH_STAGES) + 6) + "|"]
-    for r in rows:
-        stages = " | ".join(f"{r[k] * 1000:.0f}" for k in GRAPH_STAGES)
-        lines.append(f"| {r['mp']:.2f} | {r['segment'] * 1000:.0f} | {stages} | {r['graph'] * 1000:.0f} | "
-                     f"{r['graph'] / r['mp'] * 1000:.0f} | {r['peak_mib']:.0f} | {r['room_nodes']} |")
+    key = f"{args.segmenter} / OCR {args.ocr}"
+    store = RESULTS / "stage_timing.json"
+    runs = json.loads(store.read_text()) if store.is_file() else {}
+    runs[key] = {"command": f"python benchmarks/stage_timing.py --sizes {args.sizes} --segmenter {args.segmenter} "
+                            f"--ocr {args.ocr} --repeats {args.repeats}", "repeats": args.repeats, "rows": rows}
     RESULTS.mkdir(exist_ok=True)
-    (RESULTS / "stage_timing.md").write_text("\n".join(lines) + "\n")
+    store.write_text(json.dumps(runs, indent=1) + "\n")
+    (RESULTS / "stage_timing.md").write_text(render(runs))
+
+
+def render(runs: dict) -> str:
+    lines = ["# Per-stage time and peak memory", "",
+             "One fresh process per size, 2-core machine. Times in ms, each the median of the runs' repeats; "
+             "graph = sum of the graph stages (target <= 100 ms per MP); total = the whole `Pipeline.run`, "
+             "image loading included. A run per segmenter and OCR backend; a run replaces its own section."]
+    for key, run in runs.items():
+        lines += ["", f"## {key}", "", f"`{run['command']}`", "",
+                  "| MP | segment | ocr | ocr re-read | " + " | ".join(GRAPH_STAGES) +
+                  " | graph | graph ms/MP | total | peak RSS MiB | room nodes |",
+                  "|---" * (len(GRAPH_STAGES) + 9) + "|"]
+        for r in run["rows"]:
+            stages = " | ".join(f"{r[k] * 1000:.0f}" for k in GRAPH_STAGES)
+            lines.append(f"| {r['mp']:.2f} | {r['segment'] * 1000:.0f} | {r.get('ocr', 0) * 1000:.0f} | "
+                         f"{r.get('ocr_reread', 0) * 1000:.0f} | {stages} | {r['graph'] * 1000:.0f} | "
+                         f"{r['graph'] / r['mp'] * 1000:.0f} | {r.get('total', 0) * 1000:.0f} | {r['peak_mib']:.0f} | "
+                         f"{r['room_nodes']} |")
+    return "\n".join(lines) + "\n"
 
 
 if __name__ == "__main__":
