@@ -24,6 +24,9 @@ class Plan:
 
 
 MAX_ATTEMPTS = 20
+#: px; varied plans label openings in thinner walls (hairlines) this deep, so a door is a patch a
+#: network can see and the graph stages can seed from, not a one-pixel line
+MIN_DOOR_DEPTH = 6.0
 
 
 def plan_rng(style: str, seed: int, index: int, attempt: int = 0) -> np.random.Generator:
@@ -95,6 +98,7 @@ def _varied_plan(seed: int, index: int, family: str | None, given=None) -> Plan:
     if look.exterior is not None:
         layout.exterior = look.exterior / look.scale
     scale_layout(layout, look.scale)
+    layout.min_door_depth = MIN_DOOR_DEPTH
     drawing = draw_styled(layout, rng, look)
     image, mask, labels, matrix = scan(drawing.image, drawing.mask, drawing.labels, look, rng)
     fmap = truth_map(layout, drawing, labels, matrix)

@@ -86,6 +86,7 @@ class Layout:
     openings: list = field(default_factory=list)
     railings: list = field(default_factory=list)  # indices of spaces drawn with thin railings (balconies)
     exterior: float | None = None  # outer wall thickness, px, where it differs from ``wall``
+    min_door_depth: float | None = None  # px; openings in thinner walls are labelled this deep across them
 
     def thickness_of(self, op: "Opening") -> float:
         """The thickness of the wall an opening is in: exterior openings join one space only."""

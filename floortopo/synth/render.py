@@ -69,7 +69,14 @@ def rasterise(layout: Layout) -> tuple[np.ndarray, np.ndarray]:
     for op in layout.openings:
         quad = np.zeros(shape, np.uint8)
         cv2.fillPoly(quad, [_fx(opening_quad(op, layout.thickness_of(op)))], 1, cv2.LINE_8, SHIFT)
-        mask[(quad > 0) & (wall > 0)] = WINDOW if op.kind == "window" else DOOR
+        cls = WINDOW if op.kind == "window" else DOOR
+        mask[(quad > 0) & (wall > 0)] = cls
+        depth = layout.min_door_depth
+        if depth and layout.thickness_of(op) < depth:
+            # a hairline wall's opening is a 1 px line: label a band across it as deep as ``depth``
+            band = np.zeros(shape, np.uint8)
+            cv2.fillPoly(band, [_fx(opening_quad(op, depth - 4))], 1, cv2.LINE_8, SHIFT)
+            mask[(band > 0) & (mask == 0)] = cls
     labels[mask > 0] = 0
     return mask, labels
 
