@@ -437,3 +437,21 @@ def test_build_map_keeps_every_room_when_the_outer_wall_has_its_own_thickness(wa
     plan = generate_plan("varied", seed=4200, index=0, look=look)
     score = score_maps(build_map(plan.mask).map, plan.map)
     assert score.rooms.tp >= 0.9 * score.rooms.truth and score.rooms.fp == 0, score.as_dict()
+
+
+def test_building_footprint_closes_a_wide_gap_in_a_thin_outer_wall():
+    """A 6 px outer wall with 150 px of it missing: the silhouette closes at a radius of 72 px
+    (gaps up to about twice the radius), not at 36. A morphological closing bridges the gap between
+    two thick pieces but not between two thin line ends; the footprint grows, fills and shrinks."""
+    from floortopo.graph.rooms import building_footprint, enclosing_footprint
+
+    b = np.zeros((800, 900), bool)
+    b[100:106, 100:800] = b[700:706, 100:800] = True
+    b[100:706, 100:106] = b[100:706, 794:800] = True
+    b[300:450, 100:106] = False
+    inside = np.zeros_like(b)
+    inside[110:700, 110:790] = True
+    assert not building_footprint(b, 36)[inside].all()
+    assert building_footprint(b, 72)[inside].all()
+    assert enclosing_footprint(b, 36)[inside].all()  # the radius grows until the building closes
+    assert not enclosing_footprint(b, 36)[:90].any()  # and the outside stays outside

@@ -31,16 +31,46 @@ def building_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
     # the silhouette is coarse: close at a scale where the kernel is ~8 px, then scale back up
     f = max(1, radius // 8)
     h, w = barrier.shape
-    small = cv2.resize(barrier.astype(np.uint8), (max(1, w // f), max(1, h // f)), interpolation=cv2.INTER_AREA) > 0 \
+    # area averages in float: a wall thinner than f px averages below a half, which uint8 rounds to 0
+    small = cv2.resize(barrier.astype(np.float32), (max(1, w // f), max(1, h // f)), interpolation=cv2.INTER_AREA) > 0 \
         if f > 1 else barrier
     r = max(1, radius // f)
     k = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1,) * 2)
     pad = r + 2
-    closed = cv2.morphologyEx(framed(small.astype(np.uint8), pad), cv2.MORPH_CLOSE, k)[pad:-pad, pad:-pad]
-    inside = (~exterior_mask(closed == 0)).astype(np.uint8)
+    # grow the walls until gaps narrower than 2 r close, fill what they enclose, shrink back: a
+    # closing would not do (it bridges the gap between two thick pieces, not between two line ends)
+    grown = cv2.dilate(framed(small.astype(np.uint8), pad), k)
+    filled = (~exterior_mask(grown == 0)).astype(np.uint8)
+    inside = cv2.erode(filled, k)[pad:-pad, pad:-pad]
     if f > 1:
         inside = cv2.resize(inside, (w, h), interpolation=cv2.INTER_NEAREST)
     return (inside > 0) | barrier
+
+
+def enclosing_footprint(barrier: np.ndarray, radius: int, *, min_inside: float = 0.5) -> np.ndarray:
+    """:func:`building_footprint` at the smallest radius, from ``radius`` doubling up to a tenth of
+    the plan's size, whose silhouette holds at least ``min_inside`` of the free space within the
+    barrier's convex hull.
+
+    A segmentation that misses a stretch of outer wall wider than ``radius`` (a bay, an entrance
+    drawn open, a run of windows read as background) leaves the silhouette open, and every room
+    then counts as outside; the radius grows until the building closes. A building that is not
+    convex (an L, a courtyard) still fills half its hull's free space or more at the first radius."""
+    import cv2
+
+    footprint = building_footprint(barrier, radius)
+    if not barrier.any():
+        return footprint
+    pts = cv2.findNonZero(barrier.astype(np.uint8))
+    hull = np.zeros(barrier.shape, np.uint8)
+    cv2.fillConvexPoly(hull, cv2.convexHull(pts), 1)
+    within = (hull > 0) & ~barrier
+    total = int(within.sum())
+    limit = max(radius, int(0.1 * max(barrier.shape)))
+    while total and (footprint & within).sum() < min_inside * total and radius < limit:
+        radius = min(limit, 2 * radius)
+        footprint = building_footprint(barrier, radius)
+    return footprint
 
 
 def label_rooms(free: np.ndarray, *, min_area: float = 100.0, relative_min_area: float = 0.0, simplify: float = 1.5,

@@ -11,7 +11,7 @@ from ..mapschema import FloorMap
 from .corridors import is_corridor, merge_corridor_pieces, region_shape
 from .doors import add_door_node, find_doors
 from .masks import denoise
-from .rooms import building_footprint, label_rooms
+from .rooms import enclosing_footprint, label_rooms
 from .semantic import name_of, room_texts
 from .skeleton import corridor_graph
 
@@ -25,7 +25,8 @@ class GraphOptions:
     min_room_area: float = 100.0  # px; rooms below max(this, (room_fraction * thickness)^2) are specks
     room_fraction: float = 3.0
     relative_min_area: float = 0.05  # ...and below this fraction of the median room area
-    footprint_gap: float = 6.0  # outer-wall gaps up to this many wall thicknesses still enclose rooms
+    footprint_gap: float = 6.0  # outer-wall gaps up to this many wall thicknesses still enclose rooms (more
+    # where the building would not close otherwise: see enclosing_footprint)
     min_elongation: float = 4.0  # corridor shape rule
     min_doors: int = 3
     corner_angle: float = 40.0  # degrees of turn that make a corridor corner
@@ -53,7 +54,7 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     masks = denoise(classes, close_fraction=options.close_fraction, min_door_fraction=options.min_door_fraction)
     lap("denoise")
     min_area = max(options.min_room_area, (options.room_fraction * masks.thickness) ** 2)
-    footprint = building_footprint(~masks.free, int(round(options.footprint_gap * masks.thickness)))
+    footprint = enclosing_footprint(~masks.free, max(1, int(round(options.footprint_gap * masks.thickness))))
     labels, regions = label_rooms(masks.free, min_area=min_area, relative_min_area=options.relative_min_area,
                                   footprint=footprint)
     outside = masks.free & ~footprint
