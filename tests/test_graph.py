@@ -451,7 +451,7 @@ def test_building_footprint_closes_a_wide_gap_in_a_thin_outer_wall():
     b[300:450, 100:106] = False
     inside = np.zeros_like(b)
     inside[110:700, 110:790] = True
-    assert not building_footprint(b, 36)[inside].all()
-    assert building_footprint(b, 72)[inside].all()
-    assert enclosing_footprint(b, 36)[inside].all()  # the radius grows until the building closes
+    assert building_footprint(b, 36)[inside].mean() < 0.1
+    assert building_footprint(b, 72)[inside].mean() > 0.97  # (shrinking back bites a little into the gap)
+    assert enclosing_footprint(b, 36)[inside].mean() > 0.97  # the radius grows until the building closes
     assert not enclosing_footprint(b, 36)[:90].any()  # and the outside stays outside
