@@ -61,14 +61,15 @@ def has_holes(mask: np.ndarray) -> bool:
     return hierarchy is not None and bool((hierarchy[0, :, 3] >= 0).any())
 
 
-def ridge_width(mask: np.ndarray) -> float | None:
-    """Twice the median of ``mask``'s distance-transform ridge: its typical stroke width, px (None
-    when it has no ridge, as an empty mask)."""
+def ridge_width(mask: np.ndarray, quantile: float = 0.5) -> float | None:
+    """Twice the ``quantile`` (default the median) of ``mask``'s distance-transform ridge: its typical
+    stroke width, px (None when it has no ridge, as an empty mask). The ridge runs along each stroke,
+    so every width counts by the length drawn at it."""
     import cv2
 
     dist = cv2.distanceTransform(np.asarray(mask, np.uint8), cv2.DIST_L2, 5)
     ridge = dist[(dist > 0) & (dist >= cv2.dilate(dist, np.ones((3, 3), np.uint8)) - 1e-3)]
-    return float(2 * np.median(ridge)) if ridge.size else None
+    return float(2 * np.quantile(ridge, quantile)) if ridge.size else None
 
 
 def framed(image: np.ndarray, width: int = 1) -> np.ndarray:

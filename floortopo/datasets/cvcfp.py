@@ -3,8 +3,9 @@
 A CVC-FP ``Door`` polygon is the door's swing sector, not the opening in the wall; our door class is
 the wall gap, so each door becomes the gap between the wall (and window) polygons beside its sector:
 the wall lines closed along rows and along columns over the sector's size, kept where they touch
-the sector. Rooms are the ``Room`` polygons less walls and openings; ``Separation`` (a room boundary
-with no wall drawn) stays free space, as it looks on the plan.
+the sector. Rooms are the ``Room`` polygons less walls and openings. A ``Separation`` (a boundary
+between two rooms with no wall: a kitchen open to the living room) is an opening, the paper's
+class for a way through that is not a door: the two rooms stay two rooms, joined.
 
 Splits are by drawing style (the id's family: ``Ia``, ``IIb``, ``image0``, ...), so a validation set
 is a style the training set did not see; ``split="all"`` takes every plan listed in ``plans.txt``.
@@ -112,7 +113,7 @@ def rasterise(polygons, shape) -> tuple[np.ndarray, np.ndarray]:
 
     mask = np.zeros(shape, np.uint8)
     rooms = np.zeros(shape, np.int32)
-    doors = []
+    doors, separations = [], []
     for cls, pts in polygons:
         p = [np.round(pts).astype(np.int32)]
         if cls == "Wall":
@@ -121,10 +122,16 @@ def rasterise(polygons, shape) -> tuple[np.ndarray, np.ndarray]:
             cv2.fillPoly(mask, p, WINDOW)
         elif cls == "Door":
             doors.append(pts)
+        elif cls == "Separation":
+            separations.append(p)
         elif cls == "Room":
             cv2.fillPoly(rooms, p, int(rooms.max()) + 1)
     from ..raster import ridge_width
 
+    for p in separations:  # where no wall is drawn
+        sep = np.zeros(shape, np.uint8)
+        cv2.fillPoly(sep, p, 1)
+        mask[(sep > 0) & (mask == 0)] = DOOR
     thickness = ridge_width(mask == WALL) or 1.0
     for sector in doors:
         gap = door_gap(mask > 0, sector, max_depth=2.5 * thickness)

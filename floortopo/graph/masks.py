@@ -32,9 +32,18 @@ def check_class_map(classes) -> np.ndarray:
     return arr
 
 
+#: the graph stages size their rules by the thinner walls of a plan: the lower quartile of the
+#: stroke widths, by length drawn. With thick outer walls round thin partitions (a CVC-FP scan: 8
+#: px inside, 40 px outside) the median is the outer walls', and rules sized by it drop the inner
+#: doors as specks and the closets as too small (fitted on CVC-FP's training families and the
+#: varied style's tuning seed 5000; the presets' uniform walls give the same either way)
+THICKNESS_QUANTILE = 0.25
+
+
 def wall_thickness(wall: np.ndarray) -> float:
-    """Median stroke width of the walls (twice the distance-transform ridge), at least 1 px."""
-    width = ridge_width(wall)
+    """The walls' stroke width the graph stages size their rules by (twice the distance-transform
+    ridge at :data:`THICKNESS_QUANTILE`), at least 1 px."""
+    width = ridge_width(wall, THICKNESS_QUANTILE)
     return max(1.0, width) if width is not None else 1.0
 
 
