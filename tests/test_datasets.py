@@ -57,7 +57,7 @@ def test_cubicasa_parses_svg(data_dir):
 
 def test_synthetic_loader(synth_dir):
     ds = SyntheticPlans(synth_dir)
-    assert len(ds) == 12
+    assert len(ds) == 22  # 6 hospital, 6 residential, 10 varied (conftest)
     s = ds[0]
     assert s.mask.shape == s.image.shape[:2] and s.map is not None
     assert len(s.space_ids) == s.rooms.max()
