@@ -64,7 +64,7 @@ def test_synthetic_loader(synth_dir):
 
 
 def test_open_dataset_and_bad_kind(synth_dir):
-    assert len(open_dataset(f"synth:{synth_dir}")) == 12
+    assert len(open_dataset(f"synth:{synth_dir}")) == 22
     with pytest.raises(UnknownComponentError, match="did you mean 'r3d'"):
         open_dataset("r3e:/x")
     with pytest.raises(DatasetError):
