@@ -23,7 +23,8 @@ class NeuralSegmenter(Segmenter):
         ``auto`` runs onnxruntime (about twice as fast on CPU, measured in benchmarks/).
     tile, overlap : int
         Plans are cut into ``tile``-px tiles overlapping by ``overlap`` px (their probabilities are
-        averaged), which also bounds the position attention's memory.
+        averaged), which also bounds the position attention's memory. ``tile`` defaults to the
+        weights' own (``tile`` in config.json: larger tiles waste less on overlaps), else 512.
     flips : {1, 2, 4}
         Test-time augmentation: each tile also runs mirrored left-right (2) and upside down (4), and
         the probabilities are averaged; costs that many times the time.
@@ -31,7 +32,7 @@ class NeuralSegmenter(Segmenter):
 
     model_name = ""
 
-    def __init__(self, *, weights=None, runtime: str = "auto", tile: int = 512, overlap: int = 64,
+    def __init__(self, *, weights=None, runtime: str = "auto", tile: int | None = None, overlap: int = 64,
                  flips: int = 1):
         self.weights = weights
         self.runtime = runtime
@@ -99,14 +100,16 @@ class NeuralSegmenter(Segmenter):
         return (log_probs(probs) + np.asarray(bias, np.float32)[:, None, None]).argmax(0).astype(np.uint8)
 
     def _tile_size(self) -> int:
-        """The tile, capped where the exported ONNX graph has no pooling ahead of position attention:
-        its deepest map must stay within the attention's token budget."""
+        """The tile (the weights' own unless given), capped where the exported ONNX graph has no
+        pooling ahead of position attention: its deepest map must stay within the attention's token
+        budget."""
         _, config = self._load()
         args = config["args"]
+        tile = int(self.tile or config.get("tile", 512))
         if self.runtime == "torch" or not args.get("pam"):
-            return int(self.tile)
+            return tile
         side = int(args.get("pam_tokens", 1024) ** 0.5) * 2 ** (args.get("depth", 5) - 1)
-        return min(int(self.tile), side)
+        return min(tile, side)
 
     def predict_probs(self, rgb: np.ndarray) -> np.ndarray:
         """(classes, H, W) float32 class probabilities (paper levelled, before ``class_bias``),
