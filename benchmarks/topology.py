@@ -76,6 +76,9 @@ class CachedOcr:
     def read_region(self, *args, **kwargs):
         return self.ocr.read_region(*args, **kwargs)
 
+    def read_regions(self, *args, **kwargs):
+        return self.ocr.read_regions(*args, **kwargs)
+
 
 def plans(kind: str, n: int, data: Path):
     """(image, truth map or None, corridors-as-rooms, truth room labels or None) for one set."""

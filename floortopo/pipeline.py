@@ -115,15 +115,21 @@ class Pipeline:
             return {"m_per_px": self.config.scale, "source": "user", "confidence": 1.0}
         return scale_from_room_sizes(fmap, texts)
 
-    def _reread_unnamed(self, rgb, fmap, *, limit: int = 12) -> list:
+    def _reread_unnamed(self, rgb, fmap, *, limit: int = 12, budget: float = 0.25) -> list:
+        """Texts of rooms left without a name, read again enlarged: the smallest rooms first (small
+        labels are what the whole-plan pass misses), at most ``limit`` rooms whose boxes cover at
+        most ``budget`` of the plan (read at twice the size, that is one more whole-plan pass)."""
         from .graph.semantic import text_role
 
-        more = []
+        chosen, spent = [], 0.0
         unnamed = [n for n in fmap.nodes_of("room") if not n["name"] or text_role(n["name"]) == "number"]
-        for node in unnamed[:limit]:
-            poly = np.asarray(node["polygon"], float)
-            more += self.ocr.read_region(rgb, (*poly.min(0), *poly.max(0)))
-        return more
+        boxes = [(*np.asarray(n["polygon"], float).min(0), *np.asarray(n["polygon"], float).max(0)) for n in unnamed]
+        for x0, y0, x1, y1 in sorted(boxes, key=lambda b: (b[2] - b[0]) * (b[3] - b[1]))[:limit]:
+            spent += (x1 - x0) * (y1 - y0)
+            if spent > budget * rgb.shape[0] * rgb.shape[1]:
+                break
+            chosen.append((x0, y0, x1, y1))
+        return self.ocr.read_regions(rgb, chosen)
 
 
 def map_features(result: MapResult) -> dict:

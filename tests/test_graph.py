@@ -247,6 +247,34 @@ def test_reread_enlarges_regions_and_maps_boxes_back():
     assert [k.text for k in kept] == ["1.67 x 3.35m", "Lift"]
 
 
+def test_regions_are_reread_on_one_sheet_and_mapped_back():
+    """Three dark labels in three regions: one read of one sheet finds each, back where it was."""
+    import cv2
+
+    from floortopo.ocr.base import OcrBackend
+
+    class Blobs(OcrBackend):  # reads every dark blob as one word
+        calls = 0
+
+        def _read(self, rgb):
+            Blobs.calls += 1
+            n, _, stats, _ = cv2.connectedComponentsWithStats((rgb[:, :, 0] < 100).astype(np.uint8))
+            return [TextBox(f"w{int(x)}", ((x, y), (x + w, y), (x + w, y + h), (x, y + h)), 0.9)
+                    for x, y, w, h, _ in stats[1:]]
+
+    plan = np.full((600, 900, 3), 255, np.uint8)
+    labels = [(120, 200, 40, 12), (500, 100, 30, 10), (700, 450, 60, 14)]
+    for x, y, w, h in labels:
+        plan[y:y + h, x:x + w] = 0
+    regions = [(100, 180, 200, 240), (480, 80, 560, 140), (650, 400, 820, 500)]
+    found = Blobs().read_regions(plan, regions, scale=2.0)
+    assert Blobs.calls == 1
+    got = sorted(b.bounds for b in found)
+    want = sorted((float(x), float(y), float(x + w), float(y + h)) for x, y, w, h in labels)
+    assert np.allclose(got, want, atol=1.0), (got, want)
+    assert Blobs().read_regions(plan, []) == []
+
+
 def test_misread_figures_do_not_join_a_name():
     name, _, _ = name_of([box("Nurse", 100, 100, 140, 112), box("Station", 96, 115, 144, 127),
                           box("39 55gt", 100, 130, 140, 140)])

@@ -90,6 +90,45 @@ class OcrBackend:
         return out
 
 
+    def read_regions(self, rgb: np.ndarray, boxes, *, scale: float = 2.0, gap: int = 24) -> list[TextBox]:
+        """:meth:`read_region` for many regions in one pass: the enlarged crops are laid out in rows
+        on one white sheet, read at once (text detection costs about the same for a small crop as
+        for a page, so one sheet is many times faster than a read per crop), and each box found is
+        taken back to the crop it lies in."""
+        import cv2
+
+        h, w = rgb.shape[:2]
+        crops = []
+        for box in boxes:
+            x0, y0, x1, y1 = (int(round(v)) for v in box)
+            x0, y0, x1, y1 = max(0, x0), max(0, y0), min(w, x1), min(h, y1)
+            if x1 - x0 >= 8 and y1 - y0 >= 8:
+                crops.append(((x0, y0), cv2.resize(np.ascontiguousarray(rgb[y0:y1, x0:x1]), None, fx=scale, fy=scale,
+                                                   interpolation=cv2.INTER_CUBIC)))
+        if not crops:
+            return []
+        width = max(1600, max(c.shape[1] for _, c in crops) + 2 * gap)
+        places, x, y, row = [], gap, gap, 0  # shelf packing, row by row
+        for origin, crop in crops:
+            ch, cw = crop.shape[:2]
+            if x + cw + gap > width:
+                x, y, row = gap, y + row + gap, 0
+            places.append((x, y, origin, crop))
+            x, row = x + cw + gap, max(row, ch)
+        sheet = np.full((y + row + gap, width, 3), 255, np.uint8)
+        for px, py, _, crop in places:
+            sheet[py:py + crop.shape[0], px:px + crop.shape[1]] = crop
+        out = []
+        for b in self.read(sheet):
+            cx, cy = b.centre
+            for px, py, (ox, oy), crop in places:
+                if px <= cx < px + crop.shape[1] and py <= cy < py + crop.shape[0]:
+                    quad = tuple(((qx - px) / scale + ox, (qy - py) / scale + oy) for qx, qy in b.quad)
+                    out.append(TextBox(b.text, quad, b.score))
+                    break
+        return out
+
+
 def merge_texts(first: list, more: list) -> list:
     """``first`` plus the boxes of ``more`` not already there: a box is read again when it covers
     one of ``first`` almost wholly, or partly with a like text. (A name re-read enlarged often

@@ -122,13 +122,11 @@ class NeuralSegmenter(Segmenter):
     def _predict_all(self, rgbs: list, batch: int) -> list[np.ndarray]:
         """Probabilities for each plan; tiles of one padded shape are stacked ``batch`` at a time."""
         t = self._tile_size()
-        step = max(16, t - int(self.overlap))
         groups: dict[tuple, list] = {}
         for k, rgb in enumerate(rgbs):
             h, w = rgb.shape[:2]
-            for y in _starts(h, t, step):
-                for x in _starts(w, t, step):
-                    ch, cw = min(t, h - y), min(t, w - x)
+            for y, ch in _spans(h, t, int(self.overlap)):
+                for x, cw in _spans(w, t, int(self.overlap)):
                     groups.setdefault((-(-ch // 16) * 16, -(-cw // 16) * 16), []).append((k, y, x, ch, cw))
         acc = [None] * len(rgbs)
         weight = [np.zeros(rgb.shape[:2], np.float32) for rgb in rgbs]
@@ -182,11 +180,16 @@ def log_probs(probs: np.ndarray) -> np.ndarray:
     return np.log(np.clip(probs, 1e-6, 1.0))
 
 
-def _starts(n: int, t: int, step: int) -> list[int]:
-    """Tile origins along one axis: every ``step`` px, the last flush with the end."""
+def _spans(n: int, t: int, overlap: int) -> list[tuple[int, int]]:
+    """(start, length) of the tiles along one axis of ``n`` px: as few tiles of at most ``t`` px as
+    cover it with ``overlap`` px shared between neighbours, all of one length, spread evenly (a plan
+    a little wider than a tile costs two half-tiles, not two whole ones)."""
     if n <= t:
-        return [0]
-    return sorted(set(range(0, n - t, step)) | {n - t})
+        return [(0, n)]
+    overlap = min(overlap, t // 2)
+    k = -(-(n - overlap) // (t - overlap))
+    length = min(t, -(-(n + (k - 1) * overlap) // k))
+    return [(round(i * (n - length) / (k - 1)), length) for i in range(k)]
 
 
 def export_onnx(model, path_or_buffer, *, size: int | None = None) -> None:
