@@ -52,7 +52,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "2 door/opening, 3 window.")
     p.add_argument("image")
     p.add_argument("-o", "--output", required=True, help="output mask (.png)")
-    p.add_argument("--segmenter", default="classical")
+    p.add_argument("--segmenter", default="auto", help="segmenter name (default auto: see floortopo segmenters)")
     p.set_defaults(func=_segment)
 
     p = sub.add_parser("eval", help="score predicted maps against truth maps (Table III)",

@@ -2,7 +2,7 @@
 
 Unknown keys are errors that list the valid ones, so a typo never passes silently::
 
-    segmenter = "classical"
+    segmenter = "auto"
     ocr = "rapidocr"
 
     [segmenter_params]
@@ -30,7 +30,8 @@ PRESETS = {
 
 @dataclass(frozen=True)
 class PipelineConfig:
-    segmenter: str = "classical"
+    # unet and classical both run; the map that holds together best is kept (segment/auto.py)
+    segmenter: str = "auto"
     segmenter_params: dict = field(default_factory=dict)
     ocr: str = "rapidocr"
     ocr_params: dict = field(default_factory=dict)

@@ -67,7 +67,10 @@ def ridge_width(mask: np.ndarray, quantile: float = 0.5) -> float | None:
     so every width counts by the length drawn at it."""
     import cv2
 
-    dist = cv2.distanceTransform(np.asarray(mask, np.uint8), cv2.DIST_L2, 5)
+    mask = np.asarray(mask, np.uint8)
+    if mask.size and mask.all():  # no background to measure to (an all-black plan read as wall)
+        return float(min(mask.shape))
+    dist = cv2.distanceTransform(mask, cv2.DIST_L2, 5)
     ridge = dist[(dist > 0) & (dist >= cv2.dilate(dist, np.ones((3, 3), np.uint8)) - 1e-3)]
     return float(2 * np.quantile(ridge, quantile)) if ridge.size else None
 
