@@ -1,17 +1,20 @@
 """Which segmenter's map to keep for a plan: the data the ``auto`` segmenter's rule was fitted on.
 
     python benchmarks/chooser.py [--segmenters unet,classical] [--out benchmarks/results/chooser.json]
+    python benchmarks/chooser.py --rules-only     # score the candidate rules on rows already written
 
 For plans of *tuning* sets only (varied style seed 5000, hospital/residential presets seed 9600, the
 last tenth of R3D's train split, CVC-FP's training families), each segmenter's map (OCR off) is
 scored against the truth and described by the features the rule may use (see
-``floortopo.pipeline.map_features``). The rule is then chosen on these rows and written into
-``floortopo/presets/auto.toml`` by hand, with this file named beside it; test sets never enter.
+``floortopo.pipeline.map_features``). Candidate rules are then scored on these rows
+(``benchmarks/results/chooser.md``) and the best one set as ``AutoSegmenter``'s defaults by hand;
+test sets never enter.
 """
 
 from __future__ import annotations
 
 import argparse
+import collections
 import json
 from pathlib import Path
 
@@ -45,11 +48,56 @@ def tuning_plans(per_family: int = 3):
             yield "cvc-train", s.id, s.image, s.map, True
 
 
+def rule_pick(row: dict, order: tuple, isolated_weight: float, margin: float) -> str:
+    """The candidate ``AutoSegmenter(candidates=order, isolated_weight=, margin=)`` keeps for a row."""
+    best = None
+    for name in order:
+        f = row[name]["features"]
+        score = f["joined"] - isolated_weight * (f["spaces"] - f["joined"])
+        if best is None or score > best[0] + margin * abs(best[0]) + 1e-9:
+            best = (score, name)
+    return best[1]
+
+
+def rules_table(rows: list, names: list) -> str:
+    """Per tuning set, (room TP - FP) / truth and (door TP - FP) / truth averaged, in %, for each
+    segmenter alone and each candidate rule."""
+    sets = sorted({r["set"] for r in rows})
+    rules = {n: (lambda r, n=n: n) for n in names}
+    for order in (tuple(names), tuple(reversed(names))):
+        for w in (0.0, 0.5, 1.0, 2.0):
+            for m in (0.0, 0.1):
+                rules[f"{'>'.join(order)} w{w} m{m}"] = lambda r, o=order, w=w, m=m: rule_pick(r, o, w, m)
+    lines = ["| rule | " + " | ".join(sets) + " | mean |", "|---" * (len(sets) + 2) + "|"]
+    for label, rule in rules.items():
+        tot = collections.defaultdict(lambda: collections.Counter())
+        for r in rows:
+            tot[r["set"]].update({k: v for k, v in r[rule(r)].items() if k != "features"})
+        vals = [50 * (t["rooms_tp"] - t["rooms_fp"]) / t["truth_rooms"] + 50 * (t["doors_tp"] - t["doors_fp"]) /
+                t["truth_doors"] for t in (tot[s] for s in sets)]
+        lines.append(f"| {label} | " + " | ".join(f"{v:.1f}" for v in vals) + f" | {sum(vals) / len(vals):.1f} |")
+    return "\n".join(lines)
+
+
+def write_rules(rows: list, names: list) -> None:
+    text = ("# Which map auto keeps: candidate rules on the tuning rows\n\n"
+            "Rows: `benchmarks/results/chooser.json` (tuning sets only). A rule `a>b wW mM` is "
+            "`AutoSegmenter(candidates=(a, b), isolated_weight=W, margin=M)`. Cells: the mean of "
+            "(room TP - FP) / truth and (door TP - FP) / truth, %. Tuned on all of these; nothing here is held out.\n\n"
+            + rules_table(rows, names) + "\n")
+    (Path(__file__).parent / "results" / "chooser.md").write_text(text)
+    print(text)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--segmenters", default="unet,classical")
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "chooser.json"))
+    ap.add_argument("--rules-only", action="store_true", help="score the rules on the rows in --out")
     args = ap.parse_args()
+    if args.rules_only:
+        write_rules(json.loads(Path(args.out).read_text()), args.segmenters.split(","))
+        return
     names = args.segmenters.split(",")
     pipes = {n: Pipeline.from_config(segmenter=n, ocr="none") for n in names}
     rows = []
@@ -69,6 +117,7 @@ def main() -> None:
         rows.append(row)
         print(json.dumps(row), flush=True)
     Path(args.out).write_text(json.dumps(rows, indent=1) + "\n")
+    write_rules(rows, names)
 
 
 if __name__ == "__main__":

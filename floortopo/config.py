@@ -30,7 +30,7 @@ PRESETS = {
 
 @dataclass(frozen=True)
 class PipelineConfig:
-    # unet and classical both run; the map that holds together best is kept (segment/auto.py)
+    # classical and unet both run; the map that holds together best is kept (segment/auto.py)
     segmenter: str = "auto"
     segmenter_params: dict = field(default_factory=dict)
     ocr: str = "rapidocr"

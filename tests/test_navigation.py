@@ -98,6 +98,14 @@ def test_directions_count_the_doors_on_each_side_and_name_them():
     assert set(doc["steps"][1]) == {"at", "turn", "distance", "text"}
 
 
+def test_directions_say_including_when_some_passed_doors_are_unnamed():
+    m = _corridor_map()
+    pharmacy = next(n for n in m.nodes if n["id"] == "room:1")
+    pharmacy["name"] = pharmacy["number"] = None  # nothing to call it by
+    text = route(m, "Reception", "radiology", m_per_px=0.05).text()
+    assert "passing 2 doors on your left, including Stairs, and 1 door on your right, Store" in text
+
+
 def test_lengths_are_pixels_without_a_scale_and_metres_with_the_maps_own():
     m = _corridor_map()
     assert route(m, "Reception", "Pharmacy").length == {"value": 180, "unit": "px"}

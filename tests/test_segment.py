@@ -325,3 +325,42 @@ def test_auto_keeps_the_map_that_holds_together():
         AutoSegmenter(candidates=("auto",)).segment(plan.image)
     with pytest.raises(ConfigError, match="margin"):
         AutoSegmenter(candidates=(Oracle(),), margin=-1).segment(plan.image)
+
+def test_auto_counts_spaces_no_door_reaches_against_a_map():
+    """A segmenter that reads the plan but also walls off closed pockets (hatching or furniture read
+    as rooms) loses to one that reads the plan alone, even when it comes first."""
+    from floortopo.classes import WALL
+    from floortopo.graph.topology import build_map
+    from floortopo.segment.auto import AutoSegmenter
+    from floortopo.segment.base import Segmenter
+    from floortopo.synth import generate_plan
+
+    plan = generate_plan("hospital", seed=4700, index=0)
+    pocketed_mask = plan.mask.copy()
+    for room in sorted(plan.map.nodes_of("room"), key=lambda r: -r["area_px"])[:3]:
+        x, y = int(room["x"]), int(room["y"])
+        pocketed_mask[y - 35:y + 35, x - 35:x + 35] = WALL
+        pocketed_mask[y - 27:y + 27, x - 27:x + 27] = 0
+    spaces = lambda m: len(m.nodes_of("room")) + len(m.nodes_of("corridor"))  # noqa: E731
+    assert spaces(build_map(pocketed_mask).map) == spaces(build_map(plan.mask).map) + 3
+
+    class Pocketed(Segmenter):
+        name = "pocketed"
+
+        def _segment(self, rgb):
+            return pocketed_mask.copy()
+
+    class Oracle(Segmenter):
+        name = "oracle"
+
+        def _segment(self, rgb):
+            return plan.mask.copy()
+
+    auto = AutoSegmenter(candidates=(Pocketed(), Oracle()))
+    auto.segment(plan.image)
+    assert auto.last_choice == "oracle"
+    unweighted = AutoSegmenter(candidates=(Pocketed(), Oracle()), isolated_weight=0)
+    unweighted.segment(plan.image)
+    assert unweighted.last_choice == "pocketed"  # the same joined spaces: the earlier one is kept
+    with pytest.raises(ConfigError, match="isolated_weight"):
+        AutoSegmenter(candidates=(Oracle(),), isolated_weight=-1).segment(plan.image)

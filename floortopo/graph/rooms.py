@@ -43,7 +43,12 @@ def building_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
     filled = (~exterior_mask(grown == 0)).astype(np.uint8)
     inside = cv2.erode(filled, k)[pad:-pad, pad:-pad]
     if f > 1:
+        # back at full size the silhouette's edge is f px blocky and may stand up to f px beyond the
+        # outer wall: a ring of free space there would join a corridor through its entrance to the
+        # outside, so the silhouette is pulled in by f (the walls themselves stay in it)
         inside = cv2.resize(inside, (w, h), interpolation=cv2.INTER_NEAREST)
+        inside = cv2.erode(inside, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * f + 1,) * 2),
+                           borderType=cv2.BORDER_CONSTANT, borderValue=0)
     return (inside > 0) | barrier
 
 

@@ -137,7 +137,9 @@ def _say_passing(passed: dict) -> str:
         named = [d for d in doors if d]
         text = f"{n} door{'s' if n != 1 else ''} on your {side}"
         if named:
-            text += ", " + (named[0] if len(named) == 1 else ", ".join(named[:-1]) + " and " + named[-1]) + ","
+            # "including" when some doors have no name, so a listener does not count names as doors
+            lead = ", " if len(named) == n else ", including "
+            text += lead + (named[0] if len(named) == 1 else ", ".join(named[:-1]) + " and " + named[-1]) + ","
         parts.append(text)
     return (", passing " + " and ".join(parts)).rstrip(",") if parts else ""
 

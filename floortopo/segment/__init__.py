@@ -19,7 +19,7 @@ BUILTIN = {
     "classical": ("floortopo.segment.classical:ClassicalSegmenter",
                   "Classical CV: ink binarisation, wall-thickness filters, gap bridging for doors, "
                   "window symbols told apart. Needs no weights.", None),
-    "auto": ("floortopo.segment.auto:AutoSegmenter", "Runs unet and classical and keeps the map that holds "
+    "auto": ("floortopo.segment.auto:AutoSegmenter", "Runs classical and unet and keeps the map that holds "
              "together best (the most spaces joined by doors).", None),
     "cefrn": (_NEURAL + "CEFRNSegmenter", "CEFRN (torch; 4.40 M parameters).", "cefrn"),
     "unet": (_NEURAL + "UNetSegmenter", "Light U-Net (torch; 1.96 M parameters), trained on R3D, CVC-FP and "

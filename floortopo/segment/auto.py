@@ -1,9 +1,12 @@
 """A segmenter that runs several and keeps the one whose map holds together best.
 
-Each candidate's class map goes through the graph stages (no OCR); the map whose largest set of
-spaces joined by doors is biggest wins — a segmenter that misreads a drawing style leaves rooms
-merged, leaking outside or cut off, and its map falls apart. Within ``margin`` of the best, the
-earlier candidate wins. The rule was chosen on tuning plans only (``benchmarks/chooser.py``).
+Each candidate's class map goes through the graph stages (no OCR) and is scored by how well its map
+holds together: the spaces in its largest set joined by doors, less ``isolated_weight`` for each
+space cut off from that set — a segmenter that misreads a drawing style leaves rooms merged, leaking
+outside or cut off, or invents spaces no door reaches (hatching read as rooms). Within ``margin``
+of the best, the earlier candidate wins. The rule was chosen on tuning plans only
+(``benchmarks/chooser.py``): classical first (it is exact on the drawings it knows), the isolation
+weight 0.5, no margin.
 """
 
 from __future__ import annotations
@@ -20,15 +23,18 @@ class AutoSegmenter(Segmenter):
     candidates : tuple of str or Segmenter
         Segmenter names (or segmenters), in order of preference.
     margin : float
-        A later candidate must join more than ``(1 + margin)`` times the spaces of the best earlier one.
+        A later candidate's score must exceed the best earlier one's by ``margin`` times its size.
+    isolated_weight : float
+        What each space that no door joins to the rest costs a map's score.
     """
 
     name = "auto"
-    description = "Runs unet and classical and keeps the map that holds together best."
+    description = "Runs classical and unet and keeps the map that holds together best."
 
-    def __init__(self, *, candidates: tuple = ("unet", "classical"), margin: float = 0.1):
+    def __init__(self, *, candidates: tuple = ("classical", "unet"), margin: float = 0.0, isolated_weight: float = 0.5):
         self.candidates = candidates
         self.margin = margin
+        self.isolated_weight = isolated_weight
         self._segmenters = None
         self.last_choice = None  # the name the last plan was segmented by
 
@@ -39,8 +45,10 @@ class AutoSegmenter(Segmenter):
                 not all((isinstance(c, str) and c != "auto") or isinstance(c, Segmenter) for c in self.candidates):
             raise ConfigError(f"The 'candidates' parameter of AutoSegmenter must be a list of segmenter names "
                               f"(not 'auto') or segmenters. Got {self.candidates!r} instead.")
-        if isinstance(self.margin, bool) or not isinstance(self.margin, (int, float)) or self.margin < 0:
-            raise ConfigError(f"The 'margin' parameter of AutoSegmenter must be a number >= 0. Got {self.margin!r} instead.")
+        for key in ("margin", "isolated_weight"):
+            value = getattr(self, key)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0:
+                raise ConfigError(f"The '{key}' parameter of AutoSegmenter must be a number >= 0. Got {value!r} instead.")
         if self._segmenters is None:
             self._segmenters = [(c, create_segmenter(c)) if isinstance(c, str) else (c.name, c) for c in self.candidates]
         return self._segmenters
@@ -51,8 +59,11 @@ class AutoSegmenter(Segmenter):
         best = None
         for name, seg in self._built():
             classes = seg.segment(rgb)
-            joined = joined_spaces(build_map(classes).map)
-            if best is None or joined > (1 + self.margin) * best[0]:
-                best = (joined, name, classes)
+            fmap = build_map(classes).map
+            spaces = len(fmap.nodes_of("room")) + len(fmap.nodes_of("corridor"))
+            joined = joined_spaces(fmap)
+            score = joined - self.isolated_weight * (spaces - joined)
+            if best is None or score > best[0] + self.margin * abs(best[0]) + 1e-9:
+                best = (score, name, classes)
         self.last_choice = best[1]
         return best[2]
