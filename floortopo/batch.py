@@ -185,8 +185,7 @@ def _run_local(todo, out, cfg, overlay, workers, scheduler, progress):
     if scheduler:
         raise ConfigError("--scheduler applies to the dask engine")
     with _bar(len(todo), progress) as bar:
-        if workers == 1 or len(todo) <= 1:
-            _single_thread()
+        if workers == 1 or len(todo) <= 1:  # in this process, with all its cores
             for job in todo:
                 yield map_one(job, out, cfg, overlay)
                 bar.update()

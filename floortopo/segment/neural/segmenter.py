@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from ...errors import ConfigError, WeightsError
@@ -220,6 +222,11 @@ def onnx_session(model):
         export_onnx(model, buf)
     options = ort.SessionOptions()
     options.log_severity_level = 3
+    threads = os.environ.get("OMP_NUM_THREADS", "")
+    if threads.isdigit() and int(threads) > 0:
+        # a batch worker's share of the cores (floortopo.batch): onnxruntime otherwise takes every
+        # core in each worker, and the workers fight over them
+        options.intra_op_num_threads = int(threads)
     return ort.InferenceSession(buf.getvalue(), options, providers=["CPUExecutionProvider"])
 
 
