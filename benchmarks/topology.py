@@ -50,6 +50,9 @@ TUNED_ON = {
     "unet": ("hospital", "residential", "varied-filled", "varied-grey", "varied-coloured", "varied-hatched",
              "varied-outline", "varied-hairline", "varied-faint"),
     "cefrn": (), "unetpp": (),  # R3D train only: every set here is held out
+    # auto: both of them, and its rule was chosen on rows of every synthetic set (benchmarks/chooser.py,
+    # seeds 5000 and 9600), R3D train and CVC-FP's training families
+    "auto": ("hospital", "residential", *(f"varied-{f}" for f in WALL_FAMILIES)),
 }
 SET_NAMES = {"hospital": "synthetic hospital plans (preset)", "residential": "synthetic residential plans (preset)",
              "r3d": "R3D test (rooms and doors only)", "cvc-val": "CVC-FP validation families (IIb, Ic)",

@@ -1,0 +1,58 @@
+"""Regression tests on real drawings (``../shared/data/real-dev`` and CVC-FP's validation families),
+with the default configuration a user gets: truth from the plans' own labels or counted by hand.
+None of these plans was trained or tuned on; the floors are the maps we get today, a little below."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from floortopo.evaluate import score_regions
+from floortopo.imageio import load_image
+from floortopo.pipeline import Pipeline
+
+
+@pytest.fixture(scope="module")
+def default_pipeline():
+    return Pipeline.from_config("default", ocr="none")
+
+
+@pytest.mark.parametrize("image, at_least", [("Map_Empty.png", 9), ("Map.png", 7)])
+def test_occupancy_map_of_a_real_office_floor(data_dir, default_pipeline, image, at_least):
+    """SIMP lab floor (an occupancy map, with and without furniture): rooms matched to its room
+    segmentation at IoU >= 0.5, and hardly a room that is not one."""
+    folder = data_dir / "real-dev" / "simp-lab-floor"
+    truth = load_image(folder / "roomseg.png")[:, :, 0].astype(np.int32)
+    result = default_pipeline.run(load_image(folder / image))
+    score = score_regions(result.rooms, truth)
+    assert score.truth == 12
+    assert score.matched >= at_least, score
+    assert score.matched >= 0.9 * score.predicted, score
+
+
+def test_estate_agent_plan_names_its_rooms(data_dir):
+    """uk-agent example5: the six room names printed on the plan (counted by hand) each name a room
+    of their own, read by the default OCR."""
+    result = Pipeline.from_config("default").run(data_dir / "real-dev" / "uk-agent" / "example5.jpg")
+    names = {}
+    for node in result.map.nodes:
+        if node["kind"] in ("room", "corridor") and node.get("name"):
+            names.setdefault(" ".join(node["name"].lower().split()), []).append(node["id"])
+    printed = ["living room", "kitchen dining area", "sitting room", "bedroom 1", "bedroom 2", "bedroom 3"]
+    found = [n for n in printed if n in names]
+    assert found == printed, sorted(names)
+    assert len({names[n][0] for n in printed}) == 6
+
+
+def test_scanned_plan_of_a_family_never_trained_on(data_dir, default_pipeline):
+    """CVC-FP IIb_CS0801 (an 8.7 MP scan of a family kept back): rooms found by overlap with its
+    labelled rooms, none invented."""
+    from floortopo.datasets import CVCFP
+
+    plans = CVCFP(data_dir / "cvc-fp", split="val")
+    sample = plans[plans.ids.index("IIb_CS0801")]
+    result = default_pipeline.run(sample.image)
+    score = score_regions(result.rooms, sample.rooms)
+    assert score.truth == 6
+    assert score.matched >= 3, score
+    assert score.matched >= 0.75 * score.predicted, score
