@@ -364,3 +364,36 @@ def test_auto_counts_spaces_no_door_reaches_against_a_map():
     assert unweighted.last_choice == "pocketed"  # the same joined spaces: the earlier one is kept
     with pytest.raises(ConfigError, match="isolated_weight"):
         AutoSegmenter(candidates=(Oracle(),), isolated_weight=-1).segment(plan.image)
+
+
+def test_classical_reads_hairline_walls_beside_heavier_strokes():
+    """A plan of two-pixel walls whose door marks and text are drawn 3-5 px heavy: the stroke width
+    measured is the heavy strokes', and an opening at that width would take every wall."""
+    import cv2
+
+    from floortopo.evaluate import score_maps
+    from floortopo.graph.topology import build_map
+    from floortopo.segment.classical import ClassicalSegmenter, hairline_walls, ink_mask, measure_wall_thickness
+
+    img = np.full((300, 400, 3), 255, np.uint8)
+    for x in (20, 140, 260, 380):
+        cv2.rectangle(img, (x, 20), (x + 1, 280), (0, 0, 0), -1)
+    for y in (20, 150, 280):
+        cv2.rectangle(img, (20, y), (380, y + 1), (0, 0, 0), -1)
+    for x, y in ((60, 150), (180, 150), (300, 150)):  # door marks, and heavy labels
+        cv2.rectangle(img, (x, y - 2), (x + 40, y + 2), (0, 0, 0), -1)
+    for x, y in ((40, 90), (160, 90), (280, 90), (40, 220), (160, 220), (280, 220)):
+        cv2.putText(img, "Room", (x, y), cv2.FONT_HERSHEY_SIMPLEX, 1.0, (0, 0, 0), 3)
+    ink = ink_mask(img)
+    assert measure_wall_thickness(ink) > 2 and hairline_walls(ink, measure_wall_thickness(ink))
+    walls = ClassicalSegmenter().segment(img) == 1
+    near = lambda ys, xs: walls[ys, xs].any(axis=0).all()  # noqa: E731 -- within a pixel of the line
+    assert near(slice(19, 23), slice(60, 120)) and near(slice(279, 283), slice(200, 240))
+    assert walls[200, 139:143].any()
+    filled = np.full((300, 400, 3), 255, np.uint8)
+    cv2.rectangle(filled, (20, 20), (380, 280), (0, 0, 0), 8)
+    assert not hairline_walls(ink_mask(filled), measure_wall_thickness(ink_mask(filled)))
+    # a varied-style hairline plan of the tuning seed: 0 of its 12 rooms before this rule
+    plan = generate_plan("varied", seed=5000, index=2, family="hairline")
+    score = score_maps(build_map(ClassicalSegmenter().segment(plan.image)).map, plan.map)
+    assert score.rooms.truth == 12 and score.rooms.tp >= 8 and score.rooms.fp <= 4

@@ -63,6 +63,8 @@ class ClassicalSegmenter(Segmenter):
             # pixels break up, and the fill between them (the wall's thickness) goes with them
             measured = ink_mask(rgb_axis)
         thickness = self.wall_thickness or measure_wall_thickness(measured)
+        if not self.wall_thickness and thickness > HAIRLINE and hairline_walls(ink, thickness):
+            thickness = HAIRLINE
         walls = wall_mask(ink, thickness, min_length=self.min_wall_length)
         max_gap = self.max_gap or max(80.0, 9 * thickness)
         three = window_bands(ink, thickness)
@@ -207,15 +209,45 @@ def wall_mask(ink: np.ndarray, thickness: float, *, min_length: float = 40.0) ->
     length = int(max(min_length, 4 * thickness))
     # strokes thinner than ~0.6 of a thin-line plan's walls (door leaves, text) go
     k = max(2, int(np.ceil(thickness * 0.6)))
-    core = cv2.morphologyEx(filled, cv2.MORPH_OPEN, np.ones((k, k), np.uint8)) if thickness < 6 else thick
-    lines = np.zeros_like(filled)
-    for se in _line_elements(length):
-        lines |= cv2.morphologyEx(core, cv2.MORPH_OPEN, se)
+    if thickness < HAIRLINE:  # walls of a pixel: any opening takes them
+        core = filled
+    else:
+        core = cv2.morphologyEx(filled, cv2.MORPH_OPEN, np.ones((k, k), np.uint8)) if thickness < 6 else thick
+    lines = _long_lines(core, length)
     # thick ink counts where it joins the long-line network (junctions, curved walls), or is itself large
     # in thin-line plans only pieces as wide as the walls count (leaves and arcs are about as thin)
     body = core if thickness < 6 else thick
     walls = lines | _reconstruct(body & cv2.dilate(filled, np.ones((3, 3), np.uint8)), lines)
     return drop_small(walls.astype(bool), min_area=max(40.0, 3 * thickness * thickness))
+
+
+#: the thickness a plan of hairline walls is handled at, px
+HAIRLINE = 2.0
+#: below this share of its long straight ink surviving the opening that drops strokes thinner than
+#: its measured walls, a plan's walls are hairlines (fitted on the varied style's tuning seed 5000:
+#: 0.32-0.42 on the hairline and faint plans whose walls the opening took, 0.95 and more elsewhere)
+HAIRLINE_SHARE = 0.6
+
+
+def hairline_walls(ink: np.ndarray, thickness: float, *, min_length: float = 40.0) -> bool:
+    """Whether the plan's walls are lines thinner than the ``thickness`` measured: one-pixel walls
+    beside door marks, text or furniture drawn as heavy as 3 px, which the measure goes by."""
+    import cv2
+
+    filled = fill_bands(ink, max(6.0, thickness * 1.5)).astype(np.uint8)
+    k = max(2, int(np.ceil(thickness * 0.6)))
+    length = int(max(min_length, 4 * thickness))
+    kept = _long_lines(cv2.morphologyEx(filled, cv2.MORPH_OPEN, np.ones((k, k), np.uint8)), length)
+    return bool(kept.sum() < HAIRLINE_SHARE * _long_lines(filled, length).sum())
+
+
+def _long_lines(mask: np.ndarray, length: int) -> np.ndarray:
+    import cv2
+
+    lines = np.zeros_like(mask)
+    for se in _line_elements(length):
+        lines |= cv2.morphologyEx(mask, cv2.MORPH_OPEN, se)
+    return lines
 
 
 def _line_elements(length: int) -> list[np.ndarray]:
