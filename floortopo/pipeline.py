@@ -104,16 +104,24 @@ class Pipeline:
             texts = merge_texts(texts, more)
             topo = build_map(classes, texts, self.config.graph)
         timings["ocr_reread"] = time.perf_counter() - t0
-        topo.map.scale = self._scale(topo.map, texts)
+        topo.map.scale = self._scale(topo.map, texts, rgb)
         return MapResult(topo.map, classes, texts, rgb, topo.rooms, timings)
 
-    def _scale(self, fmap, texts) -> dict | None:
-        """The user's scale, else the one the plan's printed room sizes give (None without either)."""
-        from .graph.scale import scale_from_room_sizes
+    def _scale(self, fmap, texts, rgb) -> dict | None:
+        """The user's scale, else what the plan prints: room sizes, or where they give no sure
+        scale, dimension lines, whichever is surer (None without any)."""
+        from .graph.scale import scale_from_dimension_lines, scale_from_room_sizes
 
         if self.config.scale:
             return {"m_per_px": self.config.scale, "source": "user", "confidence": 1.0}
-        return scale_from_room_sizes(fmap, texts)
+        by_rooms = scale_from_room_sizes(fmap, texts)
+        if by_rooms and by_rooms["confidence"] >= 0.5:
+            return by_rooms
+        by_lines = scale_from_dimension_lines(texts, rgb) if texts else None
+        if by_lines and by_lines["confidence"] < 0.5:  # one or two lines, or lines that disagree
+            by_lines = None
+        found = [s for s in (by_rooms, by_lines) if s]
+        return max(found, key=lambda s: s["confidence"]) if found else None
 
     def _reread_unnamed(self, rgb, fmap, *, limit: int = 12, budget: float = 0.25) -> list:
         """Texts of rooms left without a name, read again enlarged: the smallest rooms first (small

@@ -236,3 +236,35 @@ def test_scale_read_off_printed_room_sizes_within_5_percent():
         assert est is not None and abs(est["m_per_px"] - truth) <= 0.05 * truth, (i, est, truth)
         checked += 1
     assert checked >= 4
+
+
+def test_scale_read_off_dimension_lines_within_5_percent():
+    """Dimension lines with their length printed over them: a drawn chain (ticks at known pixels),
+    and varied-style plans whose chains were printed at their truth scale, read by OCR."""
+    import cv2
+
+    from floortopo.graph.scale import parse_length, scale_from_dimension_lines
+    from floortopo.ocr import TextBox, create_ocr
+
+    assert [parse_length(t) for t in ("3.68", "26.34 m", "2160", "450 mm", "4,50")] == [3.68, 26.34, 2.16, 0.45, 4.5]
+    assert parse_length("12") is None and parse_length("Ward 3") is None and parse_length("4.50 x 2.08m") is None
+    img = np.full((120, 600, 3), 255, np.uint8)
+    cv2.line(img, (50, 60), (550, 60), (0, 0, 0), 1)
+    boxes = []
+    for a, b, label in ((50, 250, "4.00"), (250, 550, "6.00")):  # 0.02 m a pixel
+        for x in (a, b):
+            cv2.line(img, (x, 54), (x, 66), (0, 0, 0), 1)
+        c = (a + b) // 2
+        cv2.putText(img, label, (c - 20, 52), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 1)
+        boxes.append(TextBox(label, ((c - 21, 40), (c + 21, 40), (c + 21, 53), (c - 21, 53)), 0.9))
+    est = scale_from_dimension_lines(boxes, img)
+    assert est["source"] == "dimension-line" and abs(est["m_per_px"] - 0.02) <= 0.001 and est["lines"] == 2
+    assert scale_from_dimension_lines([TextBox("Ward 3", boxes[0].quad, 0.9)], img) is None
+    ocr, checked = create_ocr("rapidocr"), 0
+    for i in (0, 9, 10):  # seed 4303's plans that draw dimension chains
+        plan = generate_plan("varied", seed=4303, index=i)
+        est = scale_from_dimension_lines(ocr.read(plan.image), plan.image)
+        truth = plan.map.scale["m_per_px"]
+        assert est is not None and abs(est["m_per_px"] - truth) <= 0.05 * truth, (i, est, truth)
+        checked += 1
+    assert checked == 3

@@ -1,5 +1,6 @@
-"""A map's scale (metres per pixel) read off the room sizes a plan prints: ``4.50 x 2.08m``,
-``14'9" x 6'10"``, matched against the extent of the room the text stands in."""
+"""A map's scale (metres per pixel) read off what a plan prints: room sizes (``4.50 x 2.08m``,
+``14'9" x 6'10"``) matched against the extent of the room the text stands in, and dimension lines
+(``3.68``, ``2160`` mm over a line between two ticks) against the span between their ticks."""
 
 from __future__ import annotations
 
@@ -79,3 +80,98 @@ def scale_from_room_sizes(fmap, texts) -> dict | None:
     confidence = agree * min(1.0, len(values) / 3)
     return {"m_per_px": round(scale, 6), "source": "dimension-text", "confidence": round(confidence, 3),
             "rooms": len(values)}
+
+
+#: a dimension's printed length alone in its text: "3.68", "26.34 m", "4,50", "2160" (mm), "450 mm"
+LENGTH = re.compile(r"^\s*(\d+(?:[.,]\d+)?)\s*(mm|cm|m)?\s*$", re.IGNORECASE)
+
+
+def parse_length(text: str) -> float | None:
+    """The length (metres) a dimension text gives alone, or None. A bare whole number of 100 or more
+    is millimetres, as CAD drawings print them; a bare decimal is metres.
+
+    Examples
+    --------
+    >>> parse_length("3.68"), parse_length("26.34 m"), parse_length("2160"), parse_length("Ward 3")
+    (3.68, 26.34, 2.16, None)
+    """
+    m = LENGTH.match(text)
+    if not m:
+        return None
+    raw, unit = m.group(1), (m.group(2) or "").lower()
+    value = float(raw.replace(",", "."))
+    if unit == "mm" or (not unit and "." not in raw and "," not in raw and value >= 100):
+        value /= 1000
+    elif unit == "cm":
+        value /= 100
+    elif not unit and "." not in raw and "," not in raw:
+        return None  # a bare small whole number is a room number or a label, not a length
+    return value if value > 0 else None
+
+
+def scale_from_dimension_lines(texts, rgb: np.ndarray) -> dict | None:
+    """``{"m_per_px", "source": "dimension-line", "confidence", "lines"}`` from dimension lines with
+    their length printed beside them, or None when there are none.
+
+    For each horizontal text that is a length alone (:func:`parse_length`), the drawn line running
+    under or over it (ink along the text's whole width, within two text heights) is followed to the
+    tick marks (strokes across it) nearest either side of the text: the span between them is the
+    length printed. The scale is the median; the confidence the share within 5 % of it, less when
+    fewer than three dimensions were read."""
+    import cv2
+
+    gray = cv2.cvtColor(np.ascontiguousarray(rgb[..., :3]), cv2.COLOR_RGB2GRAY)
+    _, dark = cv2.threshold(gray, 0, 1, cv2.THRESH_BINARY_INV + cv2.THRESH_OTSU)
+    ink = dark.astype(bool)
+    values = []
+    for t in texts:
+        metres = parse_length(t.text)
+        x0, y0, x1, y1 = t.bounds
+        if metres is None or x1 - x0 <= y1 - y0:
+            continue
+        span = _dimension_span(ink, x0, y0, x1, y1)
+        if span:
+            values.append(metres / span)
+    if not values:
+        return None
+    scale = float(np.median(values))
+    agree = float(np.mean([abs(v - scale) / scale <= 0.05 for v in values]))
+    return {"m_per_px": round(scale, 6), "source": "dimension-line",
+            "confidence": round(agree * min(1.0, len(values) / 3), 3), "lines": len(values)}
+
+
+def _dimension_span(ink: np.ndarray, x0: float, y0: float, x1: float, y1: float) -> float | None:
+    """Pixels between the ticks either side of a dimension text's centre, on the line nearest under
+    or over the text; None when there is no such line with a tick each side."""
+    h, w = ink.shape
+    th = max(2, int(round(y1 - y0)))
+    cx = int(round((x0 + x1) / 2))
+    a, b = max(0, int(x0)), min(w, int(np.ceil(x1)))
+    if b - a < 4:
+        return None
+    rows = sorted(list(range(int(y1), int(y1) + 2 * th + 4)) + list(range(int(y0) - 2 * th - 4, int(y0))),
+                  key=lambda r: min(abs(r - y1), abs(r - y0)))
+    for r in rows:
+        # a thin line (not a wall or the text's own strokes) along the text's whole width
+        if not (4 <= r < h - 4) or ink[r, a:b].mean() < 0.9 or \
+                ink[r - 3, a:b].mean() > 0.3 or ink[r + 3, a:b].mean() > 0.3:
+            continue
+        left, right = _tick(ink, r, cx, -1, longest=4 * th), _tick(ink, r, cx, 1, longest=4 * th)
+        if left is not None and right is not None and right - left > b - a:
+            return float(right - left)
+    return None
+
+
+def _tick(ink: np.ndarray, row: int, start: int, step: int, *, longest: int, reach: int = 3) -> int | None:
+    """Walking along ``row`` from ``start`` by ``step`` while the line goes on (gaps of a pixel
+    bridged), the first column with ink ``reach`` px both above and below the line: a tick. A stroke
+    across longer than ``longest`` px is a wall the line meets, and ends the walk."""
+    w = ink.shape[1]
+    c, misses = start, 0
+    while 0 <= c < w and misses <= 1:
+        if ink[row - reach:row, c].all() and ink[row + 1:row + 1 + reach, c].all():
+            col = ink[max(0, row - longest):row + longest + 1, c]
+            return c if not col.all() else None
+        misses = 0 if ink[row, c] else misses + 1
+        c += step
+    return None
