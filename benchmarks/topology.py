@@ -44,7 +44,8 @@ TUNING_SEEDS = (5000, 6000, 8000, 9100, 9200, 9300, 9400, 9500, 9600)  # what th
 TARGETS = "rooms >= 99 %, doors >= 98 %, intersections >= 95 %, FP <= 2 %, names >= 95 %, adjacency >= 97 %"
 #: what each segmenter was tuned or trained on, as set names (prefixes match: "varied-" is every family)
 TUNED_ON = {
-    "classical": ("hospital", "residential"),
+    # classical: its rules were fitted on the presets and on the varied style's tuning seed 5000
+    "classical": ("hospital", "residential", *(f"varied-{f}" for f in WALL_FAMILIES)),
     # the shipped unet: R3D train, CVC-FP's training families, the presets and the varied style's wall
     # families but outline-fill, all at seed 1000 (see floortopo/weights/unet/config.json)
     "unet": ("hospital", "residential", "varied-filled", "varied-grey", "varied-coloured", "varied-hatched",
@@ -140,12 +141,13 @@ def render(raw: dict) -> str:
              "whether the segmenter was tuned or trained on plans of that set's family (other seeds) or the set "
              "was held out: only held-out rows measure how a segmenter generalises. Targets for `classical` on "
              f"the hospital set: {TARGETS}. Times: seconds per plan on 2 cores, OCR included (whole-plan OCR "
-             "from the cache where a run used one).", "",
-             "## Summary (TP %; intersections also FP %; rooms by overlap: recall / precision at IoU 0.5)", "",
-             "| segmenter | set | tuning | plans | rooms | doors | intersections | inters. FP | names | adjacency | "
-             "rooms by IoU R / P | s/plan |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "from the cache where a run used one; runs that shared the machine with other work are slower: "
+             "`stage_timing.md` has clean times).", "",
+             ]
+    header = ["| segmenter | set | tuning | plans | rooms | doors | intersections | inters. FP | names | adjacency | "
+              "rooms by IoU R / P | s/plan |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     fmt = lambda v: "-" if v is None else f"{v:.1f}"  # noqa: E731
+    rows = []  # (held out?, line)
     for name, sets in raw.items():
         for kind, d in sets.items():
             if kind not in SET_NAMES:
@@ -154,9 +156,14 @@ def render(raw: dict) -> str:
             r = d.get("regions")
             iou = "-" if not r else (f"{100 * r['matched'] / r['truth']:.1f} / "
                                      f"{100 * r['matched'] / max(1, r['predicted']):.1f}")
-            lines.append(f"| {name} | {kind} | {held_out(name, kind)} | {d['plans']} | {fmt(p['rooms'])} | "
+            rows.append((held_out(name, kind) == "held out",
+                         f"| {name} | {kind} | {held_out(name, kind)} | {d['plans']} | {fmt(p['rooms'])} | "
                          f"{fmt(p['doors'])} | {fmt(p['intersections'])} | {fmt(p['intersection_fp'])} | "
-                         f"{fmt(p['names'])} | {fmt(p['adjacency'])} | {iou} | {d['s_per_plan']} |")
+                         f"{fmt(p['names'])} | {fmt(p['adjacency'])} | {iou} | {d['s_per_plan']} |"))
+    lines += ["## Held out: the headline (sets the segmenter was neither tuned nor trained on)", "", *header,
+              *(line for out, line in rows if out), "",
+              "## All sets (TP %; intersections also FP %; rooms by overlap: recall / precision at IoU 0.5)", "",
+              *header, *(line for _, line in rows)]
     for name, sets in raw.items():
         lines += ["", f"## `{name}`", "", f"Command: `{sets['command']}`"]
         for kind, d in sets.items():
