@@ -5,7 +5,9 @@ and onnxruntime side by side.
 
     python benchmarks/segmentation.py [--segmenters classical,cefrn] [--weights cefrn=runs/cefrn,...]
 
-Networks without trained weights are skipped with a note. Writes benchmarks/results/segmentation.md.
+Networks without trained weights are skipped with a note. Rows are kept per segmenter in
+benchmarks/results/segmentation.json (a run replaces only the segmenters it ran); segmentation.md is
+written from all of them. ``auto`` (the default) is timed as a whole: it runs unet and classical.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from floortopo.segment import create_segmenter
 
 RESULTS = Path(__file__).parent / "results"
 PAPER_CEFRN = "paper's CEFRN row: wall IoU 0.8546, door IoU 0.7102"
+WHOLE = ("classical", "auto")  # not a single network: no parameter count, one runtime
 
 
 def evaluate(seg, ds) -> tuple[dict, dict, float]:
@@ -45,7 +48,7 @@ def evaluate(seg, ds) -> tuple[dict, dict, float]:
 def ms_at_512(name: str, params: dict, image: np.ndarray) -> dict:
     """Median of 3 timed segment() calls (after a warm-up) on one 512x512 plan, per runtime."""
     small = cv2.resize(image, (512, 512), interpolation=cv2.INTER_AREA)
-    runtimes = ["-"] if name == "classical" else ["torch", "onnx"]
+    runtimes = ["-"] if name in WHOLE else ["torch", "onnx"]
     out = {}
     for runtime in runtimes:
         seg = create_segmenter(name, **params, **({} if runtime == "-" else {"runtime": runtime}))
@@ -81,31 +84,40 @@ def main() -> None:
     args = ap.parse_args()
     weights = dict(w.split("=", 1) for w in args.weights.split(",") if w)
     ds = R3D(args.r3d, split="test")
-    lines = ["# Table I on R3D test (53 plans)", "",
-             f"`python benchmarks/segmentation.py --segmenters {args.segmenters}`; 2-core CPU. Classes: "
-             "background, wall, door (= R3D openings). 512: plan and truth resized to 512x512 (truth nearest); "
-             f"native: full resolution. ms/plan: mean segment() time per plan at native size (default runtime); "
-             f"ms @512: one 512x512 plan, torch / onnxruntime. For reference, the {PAPER_CEFRN}.",
-             "", "| segmenter | protocol | params (M) | bg IoU | wall IoU | wall Pre | wall Rec | wall Fβ | door IoU | "
-             "door Pre | door Rec | door Fβ | mIoU | mFβ | ms/plan | ms @512 |", "|" + "---|" * 16]
-    notes = []
+    kept = RESULTS / "segmentation.json"
+    runs = json.loads(kept.read_text()) if kept.exists() else {}
     for name in args.segmenters.split(","):
-        params = {} if name == "classical" else ({"weights": weights[name]} if name in weights else {})
+        params = {} if name in WHOLE else ({"weights": weights[name]} if name in weights else {})
         seg = create_segmenter(name, **params)
         try:
             s512, snat, sec = evaluate(seg, ds)
         except WeightsError as exc:
-            notes.append(f"- `{name}`: skipped — {exc}")
+            runs[name] = {"rows": [], "note": f"- `{name}`: skipped — {exc}"}
             continue
-        n_params = "0" if name == "classical" else f"{sum(p.numel() for p in seg._load()[0].parameters()) / 1e6:.2f}"
-        if name != "classical":
-            notes.append(f"- `{name}` weights: {made_how(seg._load()[1])}")
+        if name == "classical":
+            n_params, note = "0", ""
+        elif name == "auto":
+            n_params, note = "1.96 + 0", "- `auto`: the shipped unet and classical, the map that holds together kept"
+        else:
+            n_params = f"{sum(p.numel() for p in seg._load()[0].parameters()) / 1e6:.2f}"
+            note = f"- `{name}` weights: {made_how(seg._load()[1])}"
         ms512 = ms_at_512(name, params, ds[0].image)
-        lines.append(row(name, "512", s512, n_params, f"{sec * 1000:.0f}", ms512))
-        lines.append(row(name, "native", snat, n_params, f"{sec * 1000:.0f}", ms512))
-        print(lines[-2], lines[-1], sep="\n")
-    lines += ["", "Weights (shipped unless --weights named a folder):", ""] + notes
-    RESULTS.mkdir(exist_ok=True)
+        rows = [row(name, "512", s512, n_params, f"{sec * 1000:.0f}", ms512),
+                row(name, "native", snat, n_params, f"{sec * 1000:.0f}", ms512)]
+        runs[name] = {"rows": rows, "note": note, "command": f"--segmenters {args.segmenters}"}
+        print(*rows, sep="\n")
+    kept.write_text(json.dumps(runs, indent=1) + "\n")
+    lines = ["# Table I on R3D test (53 plans)", "",
+             "`python benchmarks/segmentation.py --segmenters NAMES`, 2-core CPU; each segmenter's rows are from its "
+             "last run. Classes: background, wall, door (= R3D openings). 512: plan and truth resized to 512x512 "
+             "(truth nearest); native: full resolution. ms/plan: mean segment() time per plan at native size "
+             "(default runtime); ms @512: one 512x512 plan, torch / onnxruntime. R3D test is held out for every "
+             f"segmenter here. For reference, the {PAPER_CEFRN}.",
+             "", "| segmenter | protocol | params (M) | bg IoU | wall IoU | wall Pre | wall Rec | wall Fβ | door IoU | "
+             "door Pre | door Rec | door Fβ | mIoU | mFβ | ms/plan | ms @512 |", "|" + "---|" * 16]
+    for run in runs.values():
+        lines += run["rows"]
+    lines += ["", "Weights (shipped unless --weights named a folder):", ""] + [r["note"] for r in runs.values() if r["note"]]
     (RESULTS / "segmentation.md").write_text("\n".join(lines) + "\n")
 
 
