@@ -21,7 +21,7 @@ from pathlib import Path
 from floortopo.datasets import CVCFP, R3D
 from floortopo.datasets.cvcfp import VALIDATION_FAMILIES, style_family
 from floortopo.datasets.truth import truth_map_from_labels
-from floortopo.evaluate import score_maps
+from floortopo.evaluate import corridors_as_rooms, score_maps
 from floortopo.pipeline import Pipeline, map_features
 from floortopo.synth import generate_plan
 from floortopo.synth.styles import WALL_FAMILIES
@@ -101,15 +101,11 @@ def main() -> None:
     names = args.segmenters.split(",")
     pipes = {n: Pipeline.from_config(segmenter=n, ocr="none") for n in names}
     rows = []
-    for kind, pid, image, truth, corridors_as_rooms in tuning_plans():
+    for kind, pid, image, truth, rooms_only in tuning_plans():
         row = {"set": kind, "plan": pid}
         for name, pipe in pipes.items():
             result = pipe.run(image)
-            pred = result.map
-            if corridors_as_rooms:
-                for node in pred.nodes:
-                    if node["kind"] == "corridor":
-                        node["kind"] = "room"
+            pred = corridors_as_rooms(result.map) if rooms_only else result.map
             s = score_maps(pred, truth)
             row[name] = {"rooms_tp": s.rooms.tp, "rooms_fp": s.rooms.fp, "doors_tp": s.doors.tp,
                          "doors_fp": s.doors.fp, "truth_rooms": s.rooms.truth, "truth_doors": s.doors.truth,

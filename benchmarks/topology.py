@@ -32,7 +32,7 @@ import numpy as np
 
 from floortopo.datasets import CVCFP, R3D
 from floortopo.datasets.truth import truth_map_from_labels
-from floortopo.evaluate import RegionScore, TopologyScore, score_maps, score_regions
+from floortopo.evaluate import RegionScore, TopologyScore, corridors_as_rooms, score_maps, score_regions
 from floortopo.pipeline import Pipeline
 from floortopo.synth import generate_plan
 from floortopo.synth.styles import WALL_FAMILIES
@@ -109,13 +109,9 @@ def plans(kind: str, n: int, data: Path):
 
 def run_set(pipe: Pipeline, kind: str, n: int, data: Path) -> dict:
     total, regions, count, t0 = TopologyScore(), RegionScore(), 0, time.perf_counter()
-    for image, truth, corridors_as_rooms, labels in plans(kind, n, data):
+    for image, truth, rooms_only, labels in plans(kind, n, data):
         result = pipe.run(image)
-        pred = result.map
-        if corridors_as_rooms:
-            for node in pred.nodes:
-                if node["kind"] == "corridor":
-                    node["kind"] = "room"
+        pred = corridors_as_rooms(result.map) if rooms_only else result.map
         if truth is not None:
             total.add(score_maps(pred, truth))
         if labels is not None:

@@ -116,6 +116,15 @@ def _match_rooms(p_rooms: list, t_rooms: list) -> dict:
     return _greedy(pairs)
 
 
+def corridors_as_rooms(fmap: FloorMap) -> FloorMap:
+    """``fmap`` with its corridors relabelled rooms, in place: for truth that has no corridors (R3D,
+    CVC-FP label every enclosed space a room), so a corridor found is scored as the room it is there."""
+    for node in fmap.nodes:
+        if node["kind"] == "corridor":
+            node["kind"] = "room"
+    return fmap
+
+
 def score_maps(pred: FloorMap, truth: FloorMap) -> TopologyScore:
     """Table III counts for one plan."""
     score = TopologyScore()

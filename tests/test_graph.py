@@ -483,3 +483,16 @@ def test_building_footprint_closes_a_wide_gap_in_a_thin_outer_wall():
     assert building_footprint(b, 72)[inside].mean() > 0.97  # (shrinking back bites a little into the gap)
     assert enclosing_footprint(b, 36)[inside].mean() > 0.97  # the radius grows until the building closes
     assert not enclosing_footprint(b, 36)[:90].any()  # and the outside stays outside
+
+
+def test_corridors_scored_as_rooms_against_truth_without_corridors():
+    """R3D and CVC-FP truth calls every enclosed space a room: a corridor found counts as that room."""
+    from floortopo.evaluate import corridors_as_rooms, score_maps
+    from floortopo.synth import generate_plan
+
+    plan = generate_plan("hospital", seed=4701, index=0)
+    pred = build_map(plan.mask).map
+    truth = corridors_as_rooms(build_map(plan.mask).map)
+    assert not truth.nodes_of("corridor") and pred.nodes_of("corridor")
+    assert score_maps(pred, truth).rooms.tp < len(truth.nodes_of("room"))
+    assert score_maps(corridors_as_rooms(pred), truth).rooms.tp == len(truth.nodes_of("room"))
