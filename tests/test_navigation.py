@@ -268,3 +268,34 @@ def test_scale_read_off_dimension_lines_within_5_percent():
         assert est is not None and abs(est["m_per_px"] - truth) <= 0.05 * truth, (i, est, truth)
         checked += 1
     assert checked == 3
+
+
+def test_stairs_read_off_treads_drawn_on_the_floor():
+    """A flight of treads makes a room stairs with no name to say so: nearest:stairs finds it and
+    a step-free route keeps out of it; evenly spaced lines, not text or dashes, count."""
+    import cv2
+    from shapely.geometry import Point, Polygon
+
+    from floortopo.graph.stairs import has_treads, mark_stairs
+    from floortopo.graph.topology import build_map
+    from floortopo.pipeline import Pipeline
+
+    flight = np.zeros((80, 120), bool)
+    flight[10:70, 10:110:9] = True  # 12 treads, 9 px apart
+    assert has_treads(flight) and has_treads(flight.T)
+    assert not has_treads(flight[:, :40])  # four treads are not a flight
+    text = np.zeros((80, 120), np.uint8)
+    cv2.putText(text, "STAIRS", (5, 45), cv2.FONT_HERSHEY_SIMPLEX, 0.9, 1, 2)
+    assert not has_treads(text > 0)
+    plan = generate_plan("hospital", seed=4701, index=4)
+    stairs = next(n for n in plan.map.nodes_of("room") if n.get("type") == "stairs")
+    topo = build_map(plan.mask)
+    found = mark_stairs(topo.map, plan.image, topo.rooms)
+    assert len(found) == 1
+    node = next(n for n in topo.map.nodes if n["id"] == found[0])
+    assert Polygon(node["polygon"]).contains(Point(stairs["x"], stairs["y"]))  # the truth's stairs room
+    fmap = Pipeline.from_config("default", ocr="none").run(plan.image).map  # no names read
+    start = next(n["id"] for n in fmap.nodes_of("room") if n.get("type") != "stairs")
+    assert route(fmap, start, "nearest:stairs").path[-1] == next(
+        n["id"] for n in fmap.nodes_of("room") if n.get("type") == "stairs")
+    assert all(n != found[0] for n in route(fmap, start, fmap.nodes_of("room")[-1]["id"], step_free=True).path[1:-1])
