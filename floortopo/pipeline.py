@@ -105,7 +105,7 @@ class Pipeline:
             texts = merge_texts(texts, more)
             topo = build_map(classes, texts, self.config.graph)
         timings["ocr_reread"] = time.perf_counter() - t0
-        mark_stairs(topo.map, rgb, topo.rooms)  # treads drawn on the floor: stairs, named or not
+        mark_stairs(topo.map, rgb)  # treads drawn on the floor: stairs, named or not
         topo.map.scale = self._scale(topo.map, texts, rgb)
         return MapResult(topo.map, classes, texts, rgb, topo.rooms, timings)
 

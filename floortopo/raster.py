@@ -90,3 +90,26 @@ def border_labels(labels: np.ndarray, n: int) -> np.ndarray:
     for edge in (labels[0], labels[-1], labels[:, 0], labels[:, -1]):
         touches[np.unique(edge)] = True
     return touches
+
+
+def dark_ink(rgb: np.ndarray) -> np.ndarray:
+    """(H, W) bool: pixels darker than Otsu's threshold of the plan's grey levels (lines and text)."""
+    import cv2
+
+    gray = cv2.cvtColor(np.ascontiguousarray(rgb[..., :3]), cv2.COLOR_RGB2GRAY)
+    _, dark = cv2.threshold(gray, 0, 1, cv2.THRESH_BINARY_INV + cv2.THRESH_OTSU)
+    return dark.astype(bool)
+
+
+def inside_polygon(ink: np.ndarray, polygon, *, margin: int = 3) -> tuple[np.ndarray, tuple]:
+    """``ink`` cropped to a polygon's box with everything outside the polygon, or within ``margin``
+    px of its edge (the walls round a room), cleared; and the box ``(x, y, w, h)``."""
+    import cv2
+
+    poly = np.asarray(polygon, np.int32)
+    x, y, w, h = cv2.boundingRect(poly)
+    inside = np.zeros((h, w), np.uint8)
+    cv2.fillPoly(inside, [poly - [x, y]], 1)
+    if margin:
+        inside = cv2.erode(inside, np.ones((2 * margin + 1,) * 2, np.uint8))
+    return ink[y:y + h, x:x + w] & (inside > 0), (x, y, w, h)

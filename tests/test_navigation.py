@@ -290,7 +290,7 @@ def test_stairs_read_off_treads_drawn_on_the_floor():
     plan = generate_plan("hospital", seed=4701, index=4)
     stairs = next(n for n in plan.map.nodes_of("room") if n.get("type") == "stairs")
     topo = build_map(plan.mask)
-    found = mark_stairs(topo.map, plan.image, topo.rooms)
+    found = mark_stairs(topo.map, plan.image)
     assert len(found) == 1
     node = next(n for n in topo.map.nodes if n["id"] == found[0])
     assert Polygon(node["polygon"]).contains(Point(stairs["x"], stairs["y"]))  # the truth's stairs room

@@ -71,3 +71,12 @@ def test_tesseract_tsv_lines():
            "5\t1\t2\t1\t1\t1\t10\t60\t30\t10\t-1\t \n")
     (b,) = parse_tsv(tsv)
     assert b.text == "Nurse Station" and b.bounds == (10, 20, 85, 30) and b.score == pytest.approx(0.93)
+
+
+def test_regions_are_read_on_one_sheet_no_side_of_which_the_detector_would_stretch():
+    """Re-read regions go on one sheet whose sides are both min_sheet or more (RapidOCR's detector
+    scales a shorter side up, and a long thin sheet costs several times a square one)."""
+    r = Recorder()  # the default tile (1600) holds a sheet in one piece
+    r.read_regions(np.full((400, 600, 3), 255, np.uint8), [(10, 10, 110, 60), (200, 100, 260, 140)])
+    assert len(r.tiles) == 1 and min(r.tiles[0][:2]) >= r.min_sheet
+    assert r.read_regions(np.full((400, 600, 3), 255, np.uint8), [(0, 0, 4, 4)]) == []  # too small to read

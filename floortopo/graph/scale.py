@@ -118,11 +118,9 @@ def scale_from_dimension_lines(texts, rgb: np.ndarray) -> dict | None:
     tick marks (strokes across it) nearest either side of the text: the span between them is the
     length printed. The scale is the median; the confidence the share within 5 % of it, less when
     fewer than three dimensions were read."""
-    import cv2
+    from ..raster import dark_ink
 
-    gray = cv2.cvtColor(np.ascontiguousarray(rgb[..., :3]), cv2.COLOR_RGB2GRAY)
-    _, dark = cv2.threshold(gray, 0, 1, cv2.THRESH_BINARY_INV + cv2.THRESH_OTSU)
-    ink = dark.astype(bool)
+    ink = dark_ink(rgb)
     values = []
     for t in texts:
         metres = parse_length(t.text)

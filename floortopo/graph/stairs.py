@@ -45,23 +45,15 @@ def _flight(is_line: np.ndarray, extent: int) -> bool:
     return best + 1 >= MIN_TREADS  # a run of k regular gaps joins k + 1 treads
 
 
-def mark_stairs(fmap, rgb: np.ndarray, rooms: np.ndarray) -> list[str]:
-    """Give ``type: "stairs"`` to the rooms of ``fmap`` whose floor in ``rgb`` draws treads (room
-    labels ``rooms`` as build_map returns them, in node order); returns their ids."""
-    import cv2
+def mark_stairs(fmap, rgb: np.ndarray) -> list[str]:
+    """Give ``type: "stairs"`` to the rooms of ``fmap`` whose floor in ``rgb`` draws treads; returns
+    their ids."""
+    from ..raster import dark_ink, inside_polygon
 
-    gray = cv2.cvtColor(np.ascontiguousarray(rgb[..., :3]), cv2.COLOR_RGB2GRAY)
-    _, dark = cv2.threshold(gray, 0, 1, cv2.THRESH_BINARY_INV + cv2.THRESH_OTSU)
+    dark = dark_ink(rgb)
     found = []
     for node in fmap.nodes_of("room"):
-        poly = np.asarray(node.get("polygon", ()), np.int32)
-        if len(poly) < 3:
-            continue
-        x, y, w, h = cv2.boundingRect(poly)
-        inside = np.zeros((h, w), np.uint8)
-        cv2.fillPoly(inside, [poly - [x, y]], 1)
-        inside = cv2.erode(inside, np.ones((7, 7), np.uint8))  # off the walls, which are lines too
-        if has_treads(dark[y:y + h, x:x + w].astype(bool) & (inside > 0)):
+        if len(node.get("polygon", ())) >= 3 and has_treads(inside_polygon(dark, node["polygon"])[0]):
             node["type"] = "stairs"
             found.append(node["id"])
     return found

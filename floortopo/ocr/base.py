@@ -38,6 +38,8 @@ class OcrBackend:
     """
 
     name = "base"
+    #: the shortest side a sheet of re-read regions gets (RapidOCR's detector scales a shorter side up to 736)
+    min_sheet = 736
 
     def __init__(self, *, tile: int = 1600, overlap: int = 160, min_score: float = 0.5):
         self.tile = tile
@@ -107,7 +109,9 @@ class OcrBackend:
                                                    interpolation=cv2.INTER_CUBIC)))
         if not crops:
             return []
-        width = max(1600, max(c.shape[1] for _, c in crops) + 2 * gap)
+        # a sheet as wide as the widest crop or a square holding them all, whichever is wider
+        area = sum(c.shape[0] * c.shape[1] for _, c in crops) * 1.5
+        width = max(self.min_sheet, max(c.shape[1] for _, c in crops) + 2 * gap, int(area ** 0.5))
         places, x, y, row = [], gap, gap, 0  # shelf packing, row by row
         for origin, crop in crops:
             ch, cw = crop.shape[:2]
@@ -115,7 +119,9 @@ class OcrBackend:
                 x, y, row = gap, y + row + gap, 0
             places.append((x, y, origin, crop))
             x, row = x + cw + gap, max(row, ch)
-        sheet = np.full((y + row + gap, width, 3), 255, np.uint8)
+        # no side under min_sheet: the text detector scales a short side up to its own minimum,
+        # and a long thin sheet grows many times over (a 1600 x 250 sheet took 2.2 s, 736 x 736 0.5 s)
+        sheet = np.full((max(self.min_sheet, y + row + gap), width, 3), 255, np.uint8)
         for px, py, _, crop in places:
             sheet[py:py + crop.shape[0], px:px + crop.shape[1]] = crop
         out = []
