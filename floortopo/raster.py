@@ -113,3 +113,15 @@ def inside_polygon(ink: np.ndarray, polygon, *, margin: int = 3) -> tuple[np.nda
     if margin:
         inside = cv2.erode(inside, np.ones((2 * margin + 1,) * 2, np.uint8))
     return ink[y:y + h, x:x + w] & (inside > 0), (x, y, w, h)
+
+
+def tile_spans(n: int, t: int, overlap: int) -> list[tuple[int, int]]:
+    """(start, length) of the tiles along one axis of ``n`` px: as few tiles of at most ``t`` px as
+    cover it with ``overlap`` px shared between neighbours, all of one length, spread evenly (a plan
+    a little wider than a tile costs two half-tiles, not two whole ones)."""
+    if n <= t:
+        return [(0, n)]
+    overlap = min(overlap, t // 2)
+    k = -(-(n - overlap) // (t - overlap))
+    length = min(t, -(-(n + (k - 1) * overlap) // k))
+    return [(round(i * (n - length) / (k - 1)), length) for i in range(k)]

@@ -47,8 +47,10 @@ def test_large_plans_are_read_in_tiles_with_offsets():
     r = Recorder(tile=100, overlap=20)
     boxes = r.read(np.full((150, 250, 3), 255, np.uint8))
     assert len(r.tiles) == 6 and all(max(t[:2]) <= 100 for t in r.tiles)
+    assert len(set(r.tiles)) == 1  # one size, spread evenly: no thin leftover strip for the detector to stretch
+    th, tw = r.tiles[0][:2]
     centres = sorted(b.centre for b in boxes)
-    assert centres[0] == (50.0, 50.0) and max(c[0] for c in centres) > 200
+    assert centres[0] == (tw / 2, th / 2) and max(c[0] for c in centres) == 250 - tw / 2
 
 
 def test_duplicates_from_overlapping_tiles_are_dropped():

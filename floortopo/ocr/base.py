@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..raster import tile_spans
+
 
 @dataclass(frozen=True)
 class TextBox:
@@ -61,12 +63,14 @@ class OcrBackend:
         rgb = load_image(image)
         h, w = rgb.shape[:2]
         boxes = []
-        for x0, y0 in _tile_origins(w, h, self.tile, self.overlap):
-            tile = rgb[y0:y0 + self.tile, x0:x0 + self.tile]
-            for b in self._read(np.ascontiguousarray(tile)):
-                if b.score >= self.min_score and b.text.strip():
-                    quad = tuple((float(x) + x0, float(y) + y0) for x, y in b.quad)
-                    boxes.append(TextBox(b.text.strip(), quad, b.score))
+        # tiles of one size spread evenly: a thin leftover strip would be stretched by the detector
+        for y0, th in tile_spans(h, self.tile, self.overlap):
+            for x0, tw in tile_spans(w, self.tile, self.overlap):
+                tile = rgb[y0:y0 + th, x0:x0 + tw]
+                for b in self._read(np.ascontiguousarray(tile)):
+                    if b.score >= self.min_score and b.text.strip():
+                        quad = tuple((float(x) + x0, float(y) + y0) for x, y in b.quad)
+                        boxes.append(TextBox(b.text.strip(), quad, b.score))
         return _drop_duplicates(boxes)
 
     def _read(self, rgb: np.ndarray) -> list[TextBox]:
@@ -149,13 +153,6 @@ def merge_texts(first: list, more: list) -> list:
         return difflib.SequenceMatcher(None, norm(b.text), norm(k.text)).ratio() > 0.5
 
     return first + [b for b in more if not any(same(b, k) for k in first)]
-
-
-def _tile_origins(w: int, h: int, tile: int, overlap: int):
-    step = max(1, tile - overlap)
-    xs = list(range(0, max(1, w - overlap), step)) if w > tile else [0]
-    ys = list(range(0, max(1, h - overlap), step)) if h > tile else [0]
-    return [(x, y) for y in ys for x in xs]
 
 
 def _drop_duplicates(boxes: list[TextBox]) -> list[TextBox]:

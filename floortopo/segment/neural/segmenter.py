@@ -7,6 +7,7 @@ import os
 import numpy as np
 
 from ...errors import ConfigError, WeightsError
+from ...raster import tile_spans
 from ..base import Segmenter, check_positive
 
 RUNTIMES = ("auto", "torch", "onnx")
@@ -127,8 +128,8 @@ class NeuralSegmenter(Segmenter):
         groups: dict[tuple, list] = {}
         for k, rgb in enumerate(rgbs):
             h, w = rgb.shape[:2]
-            for y, ch in _spans(h, t, int(self.overlap)):
-                for x, cw in _spans(w, t, int(self.overlap)):
+            for y, ch in tile_spans(h, t, int(self.overlap)):
+                for x, cw in tile_spans(w, t, int(self.overlap)):
                     groups.setdefault((-(-ch // 16) * 16, -(-cw // 16) * 16), []).append((k, y, x, ch, cw))
         acc = [None] * len(rgbs)
         weight = [np.zeros(rgb.shape[:2], np.float32) for rgb in rgbs]
@@ -180,18 +181,6 @@ def _within(rgb: np.ndarray, side: int) -> np.ndarray:
 def log_probs(probs: np.ndarray) -> np.ndarray:
     """Log-probabilities (floored at 1e-6) of averaged tile probabilities, where biases are added."""
     return np.log(np.clip(probs, 1e-6, 1.0))
-
-
-def _spans(n: int, t: int, overlap: int) -> list[tuple[int, int]]:
-    """(start, length) of the tiles along one axis of ``n`` px: as few tiles of at most ``t`` px as
-    cover it with ``overlap`` px shared between neighbours, all of one length, spread evenly (a plan
-    a little wider than a tile costs two half-tiles, not two whole ones)."""
-    if n <= t:
-        return [(0, n)]
-    overlap = min(overlap, t // 2)
-    k = -(-(n - overlap) // (t - overlap))
-    length = min(t, -(-(n + (k - 1) * overlap) // k))
-    return [(round(i * (n - length) / (k - 1)), length) for i in range(k)]
 
 
 def export_onnx(model, path_or_buffer, *, size: int | None = None) -> None:
