@@ -44,7 +44,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--config", help="pipeline config: a .toml/.json file or a preset (default, no-ocr, fast)")
     p.add_argument("--overlay", help="also write an overlay picture (PNG)")
     p.add_argument("--timings", action="store_true", help="print per-stage seconds to stderr")
-    p.add_argument("--scale", type=float, help="metres per pixel (default: read off printed room sizes, if any)")
+    p.add_argument("--scale", type=float,
+                   help="metres per pixel (default: read off printed room sizes or dimension lines, if any)")
     p.set_defaults(func=_map)
 
     p = sub.add_parser("segment", help="floor plan image to a class-index mask PNG",

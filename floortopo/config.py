@@ -37,7 +37,7 @@ class PipelineConfig:
     ocr_params: dict = field(default_factory=dict)
     ocr_reread: bool = True  # read rooms left without a name once more, enlarged 2x (small labels)
     graph: GraphOptions = field(default_factory=GraphOptions)
-    scale: float | None = None  # metres per pixel, when known; else read off printed room sizes
+    scale: float | None = None  # metres per pixel, when known; else read off printed room sizes or dimension lines
 
     def with_overrides(self, **changes) -> "PipelineConfig":
         if changes.get("scale") is not None:

@@ -85,7 +85,7 @@ def _frame(fmap: FloorMap, origin, rotation: float):
         from .errors import ConfigError
 
         raise ConfigError("an IMDF export is in metres: the map needs a scale (floortopo map --scale M_PER_PX, "
-                          "or printed room sizes it can read)")
+                          "or printed room sizes or dimension lines it can read)")
     th = math.radians(rotation)
 
     def to(x, y):
