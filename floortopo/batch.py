@@ -114,7 +114,8 @@ def _peak_mib() -> float:
 
 
 def _single_thread() -> None:
-    """Worker set-up: one thread each for torch and onnxruntime, so workers do not fight over cores."""
+    """Worker set-up: one thread each for torch and onnxruntime, so workers do not fight over cores.
+    (Not OpenCV: cv2.setNumThreads in a forked pool worker deadlocks once the parent has used cv2.)"""
     os.environ["OMP_NUM_THREADS"] = "1"
     try:
         import torch
