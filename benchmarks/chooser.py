@@ -23,6 +23,7 @@ from floortopo.datasets.cvcfp import VALIDATION_FAMILIES, style_family
 from floortopo.datasets.truth import truth_map_from_labels
 from floortopo.evaluate import corridors_as_rooms, score_maps
 from floortopo.pipeline import Pipeline, map_features
+from floortopo.segment.auto import kept_candidate
 from floortopo.synth import generate_plan
 from floortopo.synth.styles import WALL_FAMILIES
 
@@ -50,13 +51,8 @@ def tuning_plans(per_family: int = 3):
 
 def rule_pick(row: dict, order: tuple, isolated_weight: float, margin: float) -> str:
     """The candidate ``AutoSegmenter(candidates=order, isolated_weight=, margin=)`` keeps for a row."""
-    best = None
-    for name in order:
-        f = row[name]["features"]
-        score = f["joined"] - isolated_weight * (f["spaces"] - f["joined"])
-        if best is None or score > best[0] + margin * abs(best[0]) + 1e-9:
-            best = (score, name)
-    return best[1]
+    counts = [(row[name]["features"]["spaces"], row[name]["features"]["joined"]) for name in order]
+    return order[kept_candidate(counts, isolated_weight=isolated_weight, margin=margin)]
 
 
 def rules_table(rows: list, names: list) -> str:

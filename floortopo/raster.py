@@ -101,9 +101,9 @@ def dark_ink(rgb: np.ndarray) -> np.ndarray:
     return dark.astype(bool)
 
 
-def inside_polygon(ink: np.ndarray, polygon, *, margin: int = 3) -> tuple[np.ndarray, tuple]:
+def inside_polygon(ink: np.ndarray, polygon, *, margin: int = 3) -> np.ndarray:
     """``ink`` cropped to a polygon's box with everything outside the polygon, or within ``margin``
-    px of its edge (the walls round a room), cleared; and the box ``(x, y, w, h)``."""
+    px of its edge (the walls round a room), cleared."""
     import cv2
 
     poly = np.asarray(polygon, np.int32)
@@ -112,7 +112,7 @@ def inside_polygon(ink: np.ndarray, polygon, *, margin: int = 3) -> tuple[np.nda
     cv2.fillPoly(inside, [poly - [x, y]], 1)
     if margin:
         inside = cv2.erode(inside, np.ones((2 * margin + 1,) * 2, np.uint8))
-    return ink[y:y + h, x:x + w] & (inside > 0), (x, y, w, h)
+    return ink[y:y + h, x:x + w] & (inside > 0)
 
 
 def tile_spans(n: int, t: int, overlap: int) -> list[tuple[int, int]]:

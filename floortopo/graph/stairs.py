@@ -53,7 +53,7 @@ def mark_stairs(fmap, rgb: np.ndarray) -> list[str]:
     dark = dark_ink(rgb)
     found = []
     for node in fmap.nodes_of("room"):
-        if len(node.get("polygon", ())) >= 3 and has_treads(inside_polygon(dark, node["polygon"])[0]):
+        if len(node.get("polygon", ())) >= 3 and has_treads(inside_polygon(dark, node["polygon"])):
             node["type"] = "stairs"
             found.append(node["id"])
     return found

@@ -56,14 +56,25 @@ class AutoSegmenter(Segmenter):
     def _segment(self, rgb: np.ndarray) -> np.ndarray:
         from ..graph.topology import build_map, joined_spaces
 
-        best = None
-        for name, seg in self._built():
+        built = self._built()
+        outcomes = []  # (class map, spaces, joined), in candidate order
+        for _, seg in built:
             classes = seg.segment(rgb)
             fmap = build_map(classes).map
-            spaces = len(fmap.nodes_of("room")) + len(fmap.nodes_of("corridor"))
-            joined = joined_spaces(fmap)
-            score = joined - self.isolated_weight * (spaces - joined)
-            if best is None or score > best[0] + self.margin * abs(best[0]) + 1e-9:
-                best = (score, name, classes)
-        self.last_choice = best[1]
-        return best[2]
+            outcomes.append((classes, len(fmap.nodes_of("room")) + len(fmap.nodes_of("corridor")), joined_spaces(fmap)))
+        k = kept_candidate([(spaces, joined) for _, spaces, joined in outcomes],
+                           isolated_weight=self.isolated_weight, margin=self.margin)
+        self.last_choice = built[k][0]
+        return outcomes[k][0]
+
+
+def kept_candidate(counts, *, isolated_weight: float, margin: float) -> int:
+    """Which of the candidates, given as ``(spaces, joined)`` in order of preference, auto keeps: the
+    score is ``joined - isolated_weight * (spaces - joined)``, and a later candidate must beat the
+    best earlier one by ``margin`` times its size."""
+    best = None
+    for k, (spaces, joined) in enumerate(counts):
+        score = joined - isolated_weight * (spaces - joined)
+        if best is None or score > best[0] + margin * abs(best[0]) + 1e-9:
+            best = (score, k)
+    return best[1]
