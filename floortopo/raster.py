@@ -21,13 +21,16 @@ class Parts:
         return len(self.stats) - 1
 
 
-def label_parts(mask: np.ndarray, min_area: float = 0.0) -> Parts:
-    """The 8-connected pieces of ``mask`` of at least ``min_area`` pixels; the others are dropped and
-    the rest numbered as a labelling of the mask without them would number them."""
+def label_parts(mask: np.ndarray, min_area: float = 0.0, min_length: float | None = None) -> Parts:
+    """The 8-connected pieces of ``mask`` of at least ``min_area`` pixels (or, given ``min_length``,
+    whose box is at least that long); the others are dropped and the rest numbered as a labelling
+    of the mask without them would number them."""
     import cv2
 
     n, labels, stats, cents = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
     keep = stats[:, cv2.CC_STAT_AREA] >= min_area
+    if min_length is not None:
+        keep |= np.maximum(stats[:, cv2.CC_STAT_WIDTH], stats[:, cv2.CC_STAT_HEIGHT]) >= min_length
     keep[0] = True
     if keep.all():
         return Parts(labels, stats, cents)

@@ -57,6 +57,38 @@ def test_denoise_measures_thickness_and_seals_cracks():
     assert len(regions) == 2
 
 
+def thin_partition_plan():
+    """Thick (10 px) outer walls; a 2 px partition at x 100..102 with a 2 x 20 px door in it (R3D
+    draws cupboard doors so); two rooms either side."""
+    m = np.zeros((140, 220), np.uint8)
+    m[10:20, 10:210] = WALL
+    m[120:130, 10:210] = WALL
+    m[10:130, 10:20] = WALL
+    m[10:130, 200:210] = WALL
+    m[20:120, 100:102] = WALL
+    m[60:80, 100:102] = DOOR
+    return m
+
+
+def test_a_long_thin_door_is_kept_and_joins_its_rooms():
+    masks = denoise(thin_partition_plan())
+    assert masks.thickness >= 9  # the outer walls set the size, so the door is far under thickness ** 2
+    labels, regions = label_rooms(masks.free, min_area=100)
+    assert len(regions) == 2
+    doors = find_doors(masks.door, masks.window, labels, exterior_mask(masks.free))
+    assert [set(d.rooms) for d in doors] == [{labels[70, 50], labels[70, 150]}]
+
+
+def test_a_door_speck_seals_its_wall_gap_instead_of_leaking():
+    m = thin_partition_plan()
+    m[60:80, 100:102] = WALL
+    m[40:44, 100:102] = DOOR  # a 2 x 4 speck: too small and too short for a door
+    masks = denoise(m)
+    assert not masks.door.any()
+    labels, regions = label_rooms(masks.free, min_area=100)
+    assert len(regions) == 2 and labels[42, 50] != labels[42, 150]
+
+
 def test_find_doors_joins_the_two_rooms_and_window_faces_outside():
     masks = denoise(two_rooms())
     labels, regions = label_rooms(masks.free, min_area=100)

@@ -47,7 +47,7 @@ def wall_thickness(wall: np.ndarray) -> float:
     return max(1.0, width) if width is not None else 1.0
 
 
-def denoise(classes, *, close_fraction: float = 0.5, min_door_fraction: float = 1.0) -> Masks:
+def denoise(classes, *, close_fraction: float = 1.0, min_door_fraction: float = 1.0) -> Masks:
     """Seal hairline cracks in walls and drop door specks, with sizes relative to the wall thickness.
 
     Parameters
@@ -69,9 +69,14 @@ def denoise(classes, *, close_fraction: float = 0.5, min_door_fraction: float = 
     barrier = wall | door | window
     sealed = cv2.morphologyEx(barrier.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((k, k), np.uint8)) > 0
     wall = wall | (sealed & ~barrier)
+    # a door is at least as wide as the wall is thick: smaller pieces are specks, unless long (a
+    # cupboard's door in a thin partition); a speck was barrier, so it seals rather than leaks
     min_area = (min_door_fraction * t) ** 2
-    door_parts, window_parts = label_parts(door, min_area), label_parts(window, min_area)
-    door, window = door_parts.labels > 0, window_parts.labels > 0
+    door_parts = label_parts(door, min_area, min_length=t)
+    window_parts = label_parts(window, min_area, min_length=t)
+    kept_door, kept_window = door_parts.labels > 0, window_parts.labels > 0
+    wall = wall | (door & ~kept_door) | (window & ~kept_window)
+    door, window = kept_door, kept_window
     free = ~(wall | door | window)
     return Masks(wall, door, window, free, t, door_parts, window_parts)
 

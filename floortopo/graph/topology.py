@@ -20,7 +20,10 @@ from .skeleton import corridor_graph
 class GraphOptions:
     """Options of the graph stages (the ``[graph]`` table of a pipeline config)."""
 
-    close_fraction: float = 0.5  # wall-crack closing kernel, fraction of wall thickness
+    # wall-crack closing kernel, fraction of wall thickness: a whole thickness seals the breaks a
+    # network leaves in thin partitions (0.5 before; fitted on R3D train, CVC-FP's training families
+    # and the varied style's seed 5000: unet's R3D train rooms 58.4 -> 60.5 %, CVC 46.6 -> 49.7 %)
+    close_fraction: float = 1.0
     min_door_fraction: float = 1.0  # door specks below (fraction * thickness)^2 px are dropped
     min_room_area: float = 100.0  # px; rooms below max(this, (room_fraction * thickness)^2) are specks
     room_fraction: float = 3.0
