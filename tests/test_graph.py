@@ -89,6 +89,22 @@ def test_a_door_speck_seals_its_wall_gap_instead_of_leaking():
     assert len(regions) == 2 and labels[42, 50] != labels[42, 150]
 
 
+def test_furniture_drawn_closed_is_not_a_room_but_a_doorless_closet_by_the_outer_wall_is():
+    m = np.zeros((160, 240), np.uint8)
+    m[10:14, 10:230] = m[146:150, 10:230] = WALL
+    m[10:150, 10:14] = m[10:150, 226:230] = m[10:150, 118:122] = WALL
+    m[60:90, 118:122] = DOOR
+    m[50:100, 40:90] = WALL  # a car in the left room: its outline, split by a line into two spaces
+    m[54:96, 44:86] = 0
+    m[54:96, 64:66] = WALL
+    m[14:40, 190:194] = m[40:44, 190:226] = WALL  # a closet in the right room's corner, no door drawn
+    topo = build_map(m)
+    rooms = [n for n in topo.map.nodes if n["kind"] in ("room", "corridor")]
+    assert len(rooms) == 3
+    assert topo.rooms[75, 50] == topo.rooms[75, 75] == 0  # the car's two insides
+    assert topo.rooms[25, 210] not in (0, topo.rooms[100, 170])  # the closet stays a space of its own
+
+
 def test_find_doors_joins_the_two_rooms_and_window_faces_outside():
     masks = denoise(two_rooms())
     labels, regions = label_rooms(masks.free, min_area=100)

@@ -327,8 +327,9 @@ def test_auto_keeps_the_map_that_holds_together():
         AutoSegmenter(candidates=(Oracle(),), margin=-1).segment(plan.image)
 
 def test_auto_counts_spaces_no_door_reaches_against_a_map():
-    """A segmenter that reads the plan but also walls off closed pockets (hatching or furniture read
-    as rooms) loses to one that reads the plan alone, even when it comes first."""
+    """A segmenter that reads the plan but also walls off closed pockets (hatching read as rooms)
+    loses to one that reads the plan alone, even when it comes first. The pockets sit astride a
+    room's wall: one inside a single room is furniture, which the graph stage drops itself."""
     from floortopo.classes import WALL
     from floortopo.graph.topology import build_map
     from floortopo.segment.auto import AutoSegmenter
@@ -338,7 +339,7 @@ def test_auto_counts_spaces_no_door_reaches_against_a_map():
     plan = generate_plan("hospital", seed=4700, index=0)
     pocketed_mask = plan.mask.copy()
     for room in sorted(plan.map.nodes_of("room"), key=lambda r: -r["area_px"])[:3]:
-        x, y = int(room["x"]), int(room["y"])
+        x, y = int(room["x"]), int(max(py for _, py in room["polygon"]))
         pocketed_mask[y - 35:y + 35, x - 35:x + 35] = WALL
         pocketed_mask[y - 27:y + 27, x - 27:x + 27] = 0
     spaces = lambda m: len(m.nodes_of("room")) + len(m.nodes_of("corridor"))  # noqa: E731

@@ -154,3 +154,46 @@ def exterior_mask(free: np.ndarray) -> np.ndarray:
     border = border_labels(labels, n)
     border[0] = False
     return border[labels]
+
+
+def enclosed_fixtures(labels: np.ndarray, regions: list, doors: list, outside: np.ndarray, *,
+                      reach: float) -> set:
+    """Labels of spaces that are furniture drawn closed, not rooms: spaces with no door or opening
+    of any kind which, together with the door-less spaces they touch, have across the lines round
+    them (within ``reach`` px) one other space only, larger than all of them, and not the outside.
+    A car in a garage (its body and windows three such spaces), a bath tub, a counter or a fireplace
+    drawn as a closed outline seals off free space like this; a room has a way in, or walls shared
+    with two spaces.
+    """
+    import cv2
+
+    with_ways = {r for d in doors for r in d.rooms}
+    area = {r.label: r.area for r in regions}
+    m = int(np.ceil(reach))
+    kernel = np.ones((2 * m + 1, 2 * m + 1), np.uint8)
+    near, by_outside = {}, set()
+    for r in regions:
+        if r.label in with_ways:
+            continue
+        x, y, w, h = r.bbox
+        box = (slice(max(0, y - m), y + h + m), slice(max(0, x - m), x + w + m))
+        mine = labels[box] == r.label
+        ring = (cv2.dilate(mine.astype(np.uint8), kernel) > 0) & ~mine
+        near[r.label] = set(np.unique(labels[box][ring]).tolist()) - {0}
+        if outside[box][ring].any():
+            by_outside.add(r.label)
+    found, seen = set(), set()
+    for start in near:
+        if start in seen:
+            continue
+        group, todo = set(), [start]
+        while todo:  # the door-less spaces that touch each other
+            label = todo.pop()
+            if label not in group:
+                group.add(label)
+                todo.extend(n for n in near[label] if n in near)
+        seen |= group
+        around = set().union(*(near[g] for g in group)) - group
+        if len(around) == 1 and not group & by_outside and area[next(iter(around))] > sum(area[g] for g in group):
+            found |= group
+    return found

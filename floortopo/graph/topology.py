@@ -11,7 +11,7 @@ from ..mapschema import FloorMap
 from .corridors import is_corridor, merge_corridor_pieces, region_shape
 from .doors import add_door_node, find_doors
 from .masks import denoise
-from .rooms import enclosing_footprint, label_rooms
+from .rooms import enclosed_fixtures, enclosing_footprint, label_rooms
 from .semantic import name_of, room_texts
 from .skeleton import corridor_graph
 
@@ -68,6 +68,10 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
             y0, x0, crop = d.pixels
             labels[y0:y0 + crop.shape[0], x0:x0 + crop.shape[1]][crop] = d.rooms[0]
     doors = [d for d in doors if d.kind != "stray"]
+    fixtures = enclosed_fixtures(labels, regions, doors, outside, reach=masks.thickness + 2)
+    if fixtures:
+        labels[np.isin(labels, list(fixtures))] = 0
+        regions = [r for r in regions if r.label not in fixtures]
     lap("doors")
     by_room = room_texts(texts, labels)
     named = {r.label: name_of(by_room.get(r.label, [])) for r in regions}
