@@ -92,7 +92,7 @@ class Pipeline:
                                     f"{MIN_SIDE} px a side")
         timings["load"] = time.perf_counter() - t0
         t0 = time.perf_counter()
-        classes = self.segmenter.segment(rgb)
+        classes = self.segmenter.map_classes(rgb)
         timings["segment"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         texts = self.ocr.read(rgb)

@@ -365,3 +365,22 @@ def test_turned_crops_keep_the_mask_on_the_drawing():
         lum = image.mean(axis=2)
         if (mask == 1).sum() > 200:
             assert lum[mask == 1].mean() < lum[mask == 0].mean() - 60
+
+
+def test_maps_are_built_on_the_map_bias_decision_from_the_same_network_run(tmp_path, monkeypatch):
+    """``segment`` decides with ``class_bias``, ``map_classes`` with ``map_bias``; auto asks for both
+    of one plan and the network runs once."""
+    from floortopo.segment.neural.segmenter import log_probs
+
+    wio.save(create_model("cefrn", base=4, depth=3).eval(), tmp_path, name="cefrn",
+             extra={"class_bias": [0.0, 0.0, 0.0], "map_bias": [0.0, 3.0, 0.0]})
+    seg = create_segmenter("cefrn", weights=str(tmp_path), runtime="torch")
+    plan = np.random.default_rng(3).integers(0, 255, (48, 64, 3), dtype=np.uint8)
+    probs = seg.predict_probs(plan)
+    runs = []
+    monkeypatch.setattr(type(seg), "_predict_all", lambda self, rgbs, batch: runs.append(1) or [probs])
+    np.testing.assert_array_equal(seg.segment(plan), probs.argmax(0))
+    wall_favoured = (log_probs(probs) + np.array([0, 3.0, 0], np.float32)[:, None, None]).argmax(0)
+    np.testing.assert_array_equal(seg.map_classes(plan), wall_favoured)
+    assert (wall_favoured == 1).sum() > (probs.argmax(0) == 1).sum()  # the bias does change the answer
+    assert len(runs) == 1

@@ -54,18 +54,26 @@ class AutoSegmenter(Segmenter):
         return self._segmenters
 
     def _segment(self, rgb: np.ndarray) -> np.ndarray:
+        """The kept candidate's own segmentation (as its ``segment`` gives it)."""
+        return self._built()[self._choose(rgb)[0]][1].segment(rgb)
+
+    def _map_segment(self, rgb: np.ndarray) -> np.ndarray:
+        return self._choose(rgb)[1]
+
+    def _choose(self, rgb: np.ndarray) -> tuple[int, np.ndarray]:
+        """(index of the candidate kept, its class map for maps)."""
         from ..graph.topology import build_map, joined_spaces
 
         built = self._built()
         outcomes = []  # (class map, spaces, joined), in candidate order
         for _, seg in built:
-            classes = seg.segment(rgb)
+            classes = seg.map_classes(rgb)
             fmap = build_map(classes).map
             outcomes.append((classes, len(fmap.nodes_of("room")) + len(fmap.nodes_of("corridor")), joined_spaces(fmap)))
         k = kept_candidate([(spaces, joined) for _, spaces, joined in outcomes],
                            isolated_weight=self.isolated_weight, margin=self.margin)
         self.last_choice = built[k][0]
-        return outcomes[k][0]
+        return k, outcomes[k][0]
 
 
 def kept_candidate(counts, *, isolated_weight: float, margin: float) -> int:

@@ -25,10 +25,19 @@ class Segmenter:
 
         ``image`` is a path, an ndarray or a PIL image of any common mode.
         """
+        return self._checked(image, self._segment)
+
+    def map_classes(self, image) -> np.ndarray:
+        """The class map the graph stages build a map on: :meth:`segment`'s, unless the segmenter
+        decides its pixels differently for maps (a network's ``map_bias``: a wall pixel missed joins
+        two rooms, a door pixel missed merely costs the door's width)."""
+        return self._checked(image, self._map_segment)
+
+    def _checked(self, image, segment) -> np.ndarray:
         from ..imageio import load_image
 
         rgb = load_image(image)
-        out = self._segment(rgb)
+        out = segment(rgb)
         if out.shape != rgb.shape[:2] or out.dtype != np.uint8:
             raise RuntimeError(f"{self.name} returned {out.dtype} {out.shape} for a {rgb.shape[:2]} image")
         return out
@@ -39,6 +48,9 @@ class Segmenter:
 
     def _segment(self, rgb: np.ndarray) -> np.ndarray:
         raise NotImplementedError
+
+    def _map_segment(self, rgb: np.ndarray) -> np.ndarray:
+        return self._segment(rgb)
 
     @classmethod
     def param_names(cls) -> list[str]:

@@ -42,7 +42,7 @@ class NeuralSegmenter(Segmenter):
         self.tile = tile
         self.overlap = overlap
         self.flips = flips
-        self._model = self._config = self._session = None
+        self._model = self._config = self._session = self._last = None
 
     def _load(self):
         if self._model is None:
@@ -58,6 +58,9 @@ class NeuralSegmenter(Segmenter):
     def _segment(self, rgb: np.ndarray) -> np.ndarray:
         return self._segment_all([rgb], batch=1)[0]
 
+    def _map_segment(self, rgb: np.ndarray) -> np.ndarray:
+        return self._segment_all([rgb], batch=1, bias_key="map_bias")[0]
+
     def segment_many(self, images, *, batch: int = 4) -> list[np.ndarray]:
         """Class maps for many plans; tiles from all of them go through the network ``batch`` at a time."""
         from ...imageio import load_image
@@ -65,7 +68,9 @@ class NeuralSegmenter(Segmenter):
         check_positive(type(self).__name__, batch=batch)
         return self._segment_all([load_image(i) for i in images], batch=int(batch))
 
-    def _segment_all(self, rgbs: list, batch: int) -> list[np.ndarray]:
+    def _segment_all(self, rgbs: list, batch: int, bias_key: str = "class_bias") -> list[np.ndarray]:
+        """Class maps decided with the weights' ``bias_key`` biases (``map_bias`` falls back on
+        ``class_bias``)."""
         import cv2
 
         from ...imageio import level_paper
@@ -73,18 +78,30 @@ class NeuralSegmenter(Segmenter):
         self._check()
         _, config = self._load()
         rgbs = [level_paper(rgb) for rgb in rgbs]  # as in training
-        if config.get("input_mode") != "resize512":
-            side = config.get("max_side")  # the working resolution the network was trained at
-            if not side or all(max(rgb.shape[:2]) <= side for rgb in rgbs):
-                return [self._decide(p) for p in self._predict_all(rgbs, batch)]
-            small = [_within(rgb, side) for rgb in rgbs]
-        else:
+        if config.get("input_mode") == "resize512":
             small = [cv2.resize(rgb, (512, 512), interpolation=cv2.INTER_AREA) for rgb in rgbs]
+        else:
+            side = config.get("max_side")  # the working resolution the network was trained at
+            small = [_within(rgb, side) if side else rgb for rgb in rgbs]
         out = []
-        for rgb, probs in zip(rgbs, self._predict_all(small, batch)):
+        for rgb, probs in zip(rgbs, self._probs_of(small, batch)):
             h, w = rgb.shape[:2]
-            out.append(self._decide(np.stack([cv2.resize(p, (w, h), interpolation=cv2.INTER_LINEAR) for p in probs])))
+            if probs.shape[1:] != (h, w):
+                probs = np.stack([cv2.resize(p, (w, h), interpolation=cv2.INTER_LINEAR) for p in probs])
+            out.append(self._decide(probs, bias_key))
         return out
+
+    def _probs_of(self, rgbs: list, batch: int) -> list[np.ndarray]:
+        """:meth:`_predict_all`, remembering the last single plan's answer: auto decides a plan's
+        pixels for its map and then again for ``segment``, from one run of the network."""
+        import hashlib
+
+        if len(rgbs) != 1:
+            return self._predict_all(rgbs, batch)
+        key = (rgbs[0].shape, hashlib.blake2b(rgbs[0].tobytes(), digest_size=16).digest())
+        if self._last is None or self._last[0] != key:
+            self._last = (key, self._predict_all(rgbs, batch))
+        return self._last[1]
 
     def _check(self) -> None:
         if self.runtime not in RUNTIMES:
@@ -95,9 +112,11 @@ class NeuralSegmenter(Segmenter):
             raise ConfigError(f"The 'flips' parameter of {type(self).__name__} must be one of {sorted(FLIPS)}. "
                               f"Got {self.flips!r} instead.")
 
-    def _decide(self, probs: np.ndarray) -> np.ndarray:
-        """Class map: the most probable class after the weights' calibrated ``class_bias`` (none: 0)."""
-        bias = self._load()[1].get("class_bias")
+    def _decide(self, probs: np.ndarray, bias_key: str = "class_bias") -> np.ndarray:
+        """Class map: the most probable class after the weights' biases (none: 0): ``class_bias``,
+        calibrated on pixels, or for maps ``map_bias`` where the weights have one."""
+        config = self._load()[1]
+        bias = config.get(bias_key, config.get("class_bias"))
         if not bias:
             return probs.argmax(0).astype(np.uint8)
         return (log_probs(probs) + np.asarray(bias, np.float32)[:, None, None]).argmax(0).astype(np.uint8)
