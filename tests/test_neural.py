@@ -379,8 +379,12 @@ def test_maps_are_built_on_the_map_bias_decision_from_the_same_network_run(tmp_p
     probs = seg.predict_probs(plan)
     runs = []
     monkeypatch.setattr(type(seg), "_predict_all", lambda self, rgbs, batch: runs.append(1) or [probs])
-    np.testing.assert_array_equal(seg.segment(plan), probs.argmax(0))
     wall_favoured = (log_probs(probs) + np.array([0, 3.0, 0], np.float32)[:, None, None]).argmax(0)
     np.testing.assert_array_equal(seg.map_classes(plan), wall_favoured)
     assert (wall_favoured == 1).sum() > (probs.argmax(0) == 1).sum()  # the bias does change the answer
-    assert len(runs) == 1
+    np.testing.assert_array_equal(seg.segment(plan), probs.argmax(0))
+    assert len(runs) == 1  # segment took up the map decision's probabilities
+    seg.segment(plan)
+    seg.map_classes(plan)
+    seg.map_classes(plan)
+    assert len(runs) == 4  # taken up once; any other call runs the network, as it costs

@@ -59,7 +59,7 @@ class NeuralSegmenter(Segmenter):
         return self._segment_all([rgb], batch=1)[0]
 
     def _map_segment(self, rgb: np.ndarray) -> np.ndarray:
-        return self._segment_all([rgb], batch=1, bias_key="map_bias")[0]
+        return self._segment_all([rgb], batch=1, bias_key="map_bias", keep=True)[0]
 
     def segment_many(self, images, *, batch: int = 4) -> list[np.ndarray]:
         """Class maps for many plans; tiles from all of them go through the network ``batch`` at a time."""
@@ -68,7 +68,7 @@ class NeuralSegmenter(Segmenter):
         check_positive(type(self).__name__, batch=batch)
         return self._segment_all([load_image(i) for i in images], batch=int(batch))
 
-    def _segment_all(self, rgbs: list, batch: int, bias_key: str = "class_bias") -> list[np.ndarray]:
+    def _segment_all(self, rgbs: list, batch: int, bias_key: str = "class_bias", keep: bool = False) -> list[np.ndarray]:
         """Class maps decided with the weights' ``bias_key`` biases (``map_bias`` falls back on
         ``class_bias``)."""
         import cv2
@@ -84,24 +84,30 @@ class NeuralSegmenter(Segmenter):
             side = config.get("max_side")  # the working resolution the network was trained at
             small = [_within(rgb, side) if side else rgb for rgb in rgbs]
         out = []
-        for rgb, probs in zip(rgbs, self._probs_of(small, batch)):
+        for rgb, probs in zip(rgbs, self._probs_of(small, batch, keep=keep)):
             h, w = rgb.shape[:2]
             if probs.shape[1:] != (h, w):
                 probs = np.stack([cv2.resize(p, (w, h), interpolation=cv2.INTER_LINEAR) for p in probs])
             out.append(self._decide(probs, bias_key))
         return out
 
-    def _probs_of(self, rgbs: list, batch: int) -> list[np.ndarray]:
-        """:meth:`_predict_all`, remembering the last single plan's answer: auto decides a plan's
-        pixels for its map and then again for ``segment``, from one run of the network."""
+    def _probs_of(self, rgbs: list, batch: int, *, keep: bool = False) -> list[np.ndarray]:
+        """:meth:`_predict_all`. Auto decides a plan's pixels for its map and then the kept
+        candidate's again for ``segment``, from one run of the network: the map decision (``keep``)
+        leaves its probabilities, and the next ``segment`` of that same plan takes them up, once.
+        Any other call runs the network (so repeated calls are timed as they cost)."""
         import hashlib
 
+        last, self._last = self._last, None
         if len(rgbs) != 1:
             return self._predict_all(rgbs, batch)
         key = (rgbs[0].shape, hashlib.blake2b(rgbs[0].tobytes(), digest_size=16).digest())
-        if self._last is None or self._last[0] != key:
-            self._last = (key, self._predict_all(rgbs, batch))
-        return self._last[1]
+        if not keep and last is not None and last[0] == key:
+            return last[1]
+        probs = self._predict_all(rgbs, batch)
+        if keep:
+            self._last = (key, probs)
+        return probs
 
     def _check(self) -> None:
         if self.runtime not in RUNTIMES:
