@@ -61,11 +61,9 @@ def thin_partition_plan():
     """Thick (10 px) outer walls; a 2 px partition at x 100..102 with a 2 x 20 px door in it (R3D
     draws cupboard doors so); two rooms either side."""
     m = np.zeros((140, 220), np.uint8)
-    m[10:20, 10:210] = WALL
-    m[120:130, 10:210] = WALL
-    m[10:130, 10:20] = WALL
-    m[10:130, 200:210] = WALL
-    m[20:120, 100:102] = WALL
+    for x0, y0, x1, y1 in ((10, 10, 210, 20), (10, 120, 210, 130), (10, 10, 20, 130), (200, 10, 210, 130),
+                           (100, 20, 102, 120)):
+        m[y0:y1, x0:x1] = WALL
     m[60:80, 100:102] = DOOR
     return m
 
