@@ -17,7 +17,7 @@ def default_pipeline():
     return Pipeline.from_config("default", ocr="none")
 
 
-@pytest.mark.parametrize("image, at_least", [("Map_Empty.png", 9), ("Map.png", 7)])
+@pytest.mark.parametrize("image, at_least", [("Map_Empty.png", 11), ("Map.png", 8)])
 def test_occupancy_map_of_a_real_office_floor(data_dir, default_pipeline, image, at_least):
     """SIMP lab floor (an occupancy map, with and without furniture): rooms matched to its room
     segmentation at IoU >= 0.5, and hardly a room that is not one."""
@@ -44,15 +44,16 @@ def test_estate_agent_plan_names_its_rooms(data_dir):
     assert len({names[n][0] for n in printed}) == 6
 
 
-def test_scanned_plan_of_a_family_never_trained_on(data_dir, default_pipeline):
-    """CVC-FP IIb_CS0801 (an 8.7 MP scan of a family kept back): rooms found by overlap with its
-    labelled rooms, none invented."""
+@pytest.mark.parametrize("plan_id, rooms, at_least", [("IIb_CS0801", 6, 4), ("IIb_FZ0901", 8, 5)])
+def test_scanned_plan_of_a_family_never_trained_on(data_dir, default_pipeline, plan_id, rooms, at_least):
+    """CVC-FP plans of a family kept back (8.7 MP scans): rooms found by overlap with their
+    labelled rooms, hardly any invented."""
     from floortopo.datasets import CVCFP
 
     plans = CVCFP(data_dir / "cvc-fp", split="val")
-    sample = plans[plans.ids.index("IIb_CS0801")]
+    sample = plans[plans.ids.index(plan_id)]
     result = default_pipeline.run(sample.image)
     score = score_regions(result.rooms, sample.rooms)
-    assert score.truth == 6
-    assert score.matched >= 3, score
+    assert score.truth == rooms
+    assert score.matched >= at_least, score
     assert score.matched >= 0.75 * score.predicted, score
