@@ -376,12 +376,14 @@ def test_maps_are_built_on_the_map_bias_decision_from_the_same_network_run(tmp_p
              extra={"class_bias": [0.0, 0.0, 0.0], "map_bias": [0.0, 3.0, 0.0]})
     seg = create_segmenter("cefrn", weights=str(tmp_path), runtime="torch")
     plan = np.random.default_rng(3).integers(0, 255, (48, 64, 3), dtype=np.uint8)
-    probs = seg.predict_probs(plan)
+    probs = np.zeros((3, 48, 64), np.float32)
+    probs[:, :, :32] = np.array([0.5, 0.3, 0.2])[:, None, None]  # background; wall with the bias
+    probs[:, :, 32:] = np.array([0.1, 0.2, 0.7])[:, None, None]  # door either way
     runs = []
     monkeypatch.setattr(type(seg), "_predict_all", lambda self, rgbs, batch: runs.append(1) or [probs])
     wall_favoured = (log_probs(probs) + np.array([0, 3.0, 0], np.float32)[:, None, None]).argmax(0)
     np.testing.assert_array_equal(seg.map_classes(plan), wall_favoured)
-    assert (wall_favoured == 1).sum() > (probs.argmax(0) == 1).sum()  # the bias does change the answer
+    assert (wall_favoured[:, :32] == 1).all() and (wall_favoured[:, 32:] == 2).all()
     np.testing.assert_array_equal(seg.segment(plan), probs.argmax(0))
     assert len(runs) == 1  # segment took up the map decision's probabilities
     seg.segment(plan)
