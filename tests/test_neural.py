@@ -378,7 +378,7 @@ def test_maps_are_built_on_the_map_bias_decision_from_the_same_network_run(tmp_p
     plan = np.random.default_rng(3).integers(0, 255, (48, 64, 3), dtype=np.uint8)
     probs = np.zeros((3, 48, 64), np.float32)
     probs[:, :, :32] = np.array([0.5, 0.3, 0.2])[:, None, None]  # background; wall with the bias
-    probs[:, :, 32:] = np.array([0.1, 0.2, 0.7])[:, None, None]  # door either way
+    probs[:, :, 32:] = np.array([0.08, 0.02, 0.9])[:, None, None]  # door either way
     runs = []
     monkeypatch.setattr(type(seg), "_predict_all", lambda self, rgbs, batch: runs.append(1) or [probs])
     wall_favoured = (log_probs(probs) + np.array([0, 3.0, 0], np.float32)[:, None, None]).argmax(0)
