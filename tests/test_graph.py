@@ -10,7 +10,7 @@ from floortopo.errors import InvalidImageError
 from floortopo.graph import corridor_graph, denoise, find_doors, label_rooms, name_of, text_role
 from floortopo.graph.corridors import Shape, is_corridor, region_shape
 from floortopo.graph.rooms import exterior_mask
-from floortopo.graph.topology import build_map
+from floortopo.graph.topology import GraphOptions, build_map
 from floortopo.ocr import TextBox
 
 
@@ -101,6 +101,25 @@ def test_furniture_drawn_closed_is_not_a_room_but_a_doorless_closet_by_the_outer
     assert len(rooms) == 3
     assert topo.rooms[75, 50] == topo.rooms[75, 75] == 0  # the car's two insides
     assert topo.rooms[25, 210] not in (0, topo.rooms[100, 170])  # the closet stays a space of its own
+
+
+def test_pockets_that_outnumber_the_rooms_are_still_not_rooms():
+    """A 4 MP building of two rooms with five 169 px pockets astride the wall between them (as a
+    scan's window symbols leave in a wall): more pockets than rooms beat the median rule, and
+    each touches two rooms, so it is no piece of furniture; under 1e-4 of the footprint they are
+    specks all the same."""
+    m = np.zeros((2000, 2000), np.uint8)
+    for x0, y0, x1, y1 in ((5, 5, 1995, 9), (5, 1991, 1995, 1995), (5, 5, 9, 1995), (1991, 5, 1995, 1995),
+                           (623, 9, 627, 1991)):
+        m[y0:y1, x0:x1] = WALL
+    m[600:640, 623:627] = DOOR
+    for k in range(5):
+        y = 100 + 200 * k
+        m[y:y + 19, 615:634] = WALL
+        m[y + 3:y + 16, 618:631] = 0
+    spaces = lambda fmap: len(fmap.nodes_of("room")) + len(fmap.nodes_of("corridor"))  # noqa: E731
+    assert spaces(build_map(m).map) == 2
+    assert spaces(build_map(m, options=GraphOptions(footprint_fraction=0)).map) == 7
 
 
 def test_find_doors_joins_the_two_rooms_and_window_faces_outside():

@@ -27,6 +27,10 @@ class GraphOptions:
     min_door_fraction: float = 1.0  # door specks below (fraction * thickness)^2 px are dropped
     min_room_area: float = 100.0  # px; rooms below max(this, (room_fraction * thickness)^2) are specks
     room_fraction: float = 3.0
+    # ...and below this fraction of the building's footprint: a room is at least 1 m^2 of a 10 000 m^2
+    # floor. Sliver pockets in a scan's wall and window symbols outnumber its rooms, which defeats the
+    # median rule below (CVC-FP training families, unet maps: room FP 43.5 -> 36.6 %, recall unchanged)
+    footprint_fraction: float = 1e-4
     relative_min_area: float = 0.05  # ...and below this fraction of the median room area
     footprint_gap: float = 6.0  # outer-wall gaps up to this many wall thicknesses still enclose rooms (more
     # where the building would not close otherwise: see enclosing_footprint)
@@ -58,6 +62,7 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     lap("denoise")
     min_area = max(options.min_room_area, (options.room_fraction * masks.thickness) ** 2)
     footprint = enclosing_footprint(~masks.free, max(1, int(round(options.footprint_gap * masks.thickness))))
+    min_area = max(min_area, options.footprint_fraction * float(np.count_nonzero(footprint)))
     labels, regions = label_rooms(masks.free, min_area=min_area, relative_min_area=options.relative_min_area,
                                   footprint=footprint)
     outside = masks.free & ~footprint
