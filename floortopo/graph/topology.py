@@ -60,9 +60,9 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
 
     masks = denoise(classes, close_fraction=options.close_fraction, min_door_fraction=options.min_door_fraction)
     lap("denoise")
-    min_area = max(options.min_room_area, (options.room_fraction * masks.thickness) ** 2)
     footprint = enclosing_footprint(~masks.free, max(1, int(round(options.footprint_gap * masks.thickness))))
-    min_area = max(min_area, options.footprint_fraction * float(np.count_nonzero(footprint)))
+    min_area = max(options.min_room_area, (options.room_fraction * masks.thickness) ** 2,
+                   options.footprint_fraction * float(np.count_nonzero(footprint)))
     labels, regions = label_rooms(masks.free, min_area=min_area, relative_min_area=options.relative_min_area,
                                   footprint=footprint)
     outside = masks.free & ~footprint

@@ -59,7 +59,7 @@ class NeuralSegmenter(Segmenter):
         return self._segment_all([rgb], batch=1)[0]
 
     def _map_segment(self, rgb: np.ndarray) -> np.ndarray:
-        return self._segment_all([rgb], batch=1, bias_key="map_bias", keep=True)[0]
+        return self._segment_all([rgb], batch=1, for_map=True)[0]
 
     def segment_many(self, images, *, batch: int = 4) -> list[np.ndarray]:
         """Class maps for many plans; tiles from all of them go through the network ``batch`` at a time."""
@@ -68,9 +68,9 @@ class NeuralSegmenter(Segmenter):
         check_positive(type(self).__name__, batch=batch)
         return self._segment_all([load_image(i) for i in images], batch=int(batch))
 
-    def _segment_all(self, rgbs: list, batch: int, bias_key: str = "class_bias", keep: bool = False) -> list[np.ndarray]:
-        """Class maps decided with the weights' ``bias_key`` biases (``map_bias`` falls back on
-        ``class_bias``)."""
+    def _segment_all(self, rgbs: list, batch: int, *, for_map: bool = False) -> list[np.ndarray]:
+        """Class maps decided with the weights' ``class_bias``, or ``for_map`` with their ``map_bias``
+        (which falls back on ``class_bias``)."""
         import cv2
 
         from ...imageio import level_paper
@@ -84,11 +84,11 @@ class NeuralSegmenter(Segmenter):
             side = config.get("max_side")  # the working resolution the network was trained at
             small = [_within(rgb, side) if side else rgb for rgb in rgbs]
         out = []
-        for rgb, probs in zip(rgbs, self._probs_of(small, batch, keep=keep)):
+        for rgb, probs in zip(rgbs, self._probs_of(small, batch, keep=for_map)):
             h, w = rgb.shape[:2]
             if probs.shape[1:] != (h, w):
                 probs = np.stack([cv2.resize(p, (w, h), interpolation=cv2.INTER_LINEAR) for p in probs])
-            out.append(self._decide(probs, bias_key))
+            out.append(self._decide(probs, "map_bias" if for_map else "class_bias"))
         return out
 
     def _probs_of(self, rgbs: list, batch: int, *, keep: bool = False) -> list[np.ndarray]:
