@@ -88,6 +88,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="cpu recipe: share of crops cut from whole plans resized to 512x512 (default 0)")
     p.add_argument("--rotate-share", type=float,
                    help="share of crops turned by a random angle, -45 to 45 degrees (default 0)")
+    p.add_argument("--loss", help="override the recipe's loss: recall, ce, recall+ce (cpu) or recall+ce+skeleton "
+                                  "(adds the skeleton recall of walls and doors: breaks in thin walls cost more)")
     p.set_defaults(func=_train)
 
     p = sub.add_parser("batch", help="map many plans into a folder (resumable; failures recorded)",
@@ -231,7 +233,7 @@ def _train(args) -> int:
     out = train(model_name=args.model, data=args.data, out=args.out, recipe=args.recipe, steps=args.steps,
                 val_every=args.val_every, seed=args.seed, resume=args.resume, threads=args.threads,
                 max_minutes=args.max_minutes, precision=args.precision, lr=args.lr, restart=args.restart,
-                resize512_share=args.resize512_share, rotate_share=args.rotate_share)
+                resize512_share=args.resize512_share, rotate_share=args.rotate_share, loss=args.loss)
     print(f"checkpoint in {out}")
     return 0
 

@@ -103,6 +103,32 @@ def test_furniture_drawn_closed_is_not_a_room_but_a_doorless_closet_by_the_outer
     assert topo.rooms[25, 210] not in (0, topo.rooms[100, 170])  # the closet stays a space of its own
 
 
+def test_a_closet_behind_its_door_is_a_room_though_a_speck_of_its_size_is_not():
+    """A room floor of 600 px, and a 440 px closet in each of two rooms: the left one has a door
+    into its room, the right one none; and a 40 x 6 px sliver behind a door 40 px wide, far too
+    shallow for its door."""
+    m = np.zeros((160, 240), np.uint8)
+    m[10:14, 10:230] = m[146:150, 10:230] = WALL
+    m[10:150, 10:14] = m[10:150, 226:230] = m[10:150, 118:122] = WALL
+    m[60:90, 118:122] = DOOR
+    m[14:36, 34:38] = m[36:40, 14:38] = WALL  # left closet, 20 x 22 px inside
+    m[16:34, 34:38] = DOOR
+    m[14:36, 202:206] = m[36:40, 202:226] = WALL  # right closet, no door
+    m[140:146, 150:190] = 0
+    m[136:140, 150:190] = DOOR  # a "door" 40 px wide onto a sliver 6 px deep
+    m[136:146, 146:150] = m[136:146, 190:194] = WALL
+    floor = GraphOptions(min_room_area=600)
+    topo = build_map(m, options=floor)
+    closet, big = topo.rooms[25, 24], topo.rooms[80, 60]
+    assert closet not in (0, big)
+    assert topo.rooms[25, 214] in (0, topo.rooms[80, 170])
+    assert topo.rooms[143, 170] in (0, topo.rooms[80, 170])
+    assert len(topo.map.nodes_of("room")) + len(topo.map.nodes_of("corridor")) == 3
+    door_rooms = [sorted(d["rooms"]) for d in topo.map.nodes_of("door")]
+    assert len(door_rooms) == 2  # the closet's door and the door between the rooms
+    assert build_map(m, options=GraphOptions(min_room_area=600, closet_fraction=1.0)).rooms[25, 24] in (0, big)
+
+
 def test_pockets_that_outnumber_the_rooms_are_still_not_rooms():
     """A 4 MP building of two rooms with five 169 px pockets astride the wall between them (as a
     scan's window symbols leave in a wall): more pockets than rooms beat the median rule, and

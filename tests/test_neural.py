@@ -250,6 +250,37 @@ def test_recall_plus_ce_punishes_door_spill_that_recall_alone_ignores():
     assert both > recall + LOSSES["ce"](logp, target) - 1e-6
 
 
+def test_skeleton_recall_costs_a_break_across_a_wall_more_than_the_same_pixels_off_its_edge():
+    import torch
+
+    from floortopo.segment.neural.losses import LOSSES, skeleton_recall
+
+    target = torch.zeros(1, 40, 60, dtype=torch.long)
+    target[0, 18:22, 5:55] = 1  # a wall 4 px thick, 50 long
+    right = torch.nn.functional.one_hot(target, 3).permute(0, 3, 1, 2).float()
+
+    def scored(wrong):  # the wall's pixels in ``wrong`` called background
+        probs = right.clone()
+        probs[0, 1][wrong], probs[0, 0][wrong] = 0.0, 1.0
+        return torch.log(probs.clamp(1e-6, 1.0))
+
+    broken = torch.zeros(40, 60, dtype=torch.bool)
+    broken[18:22, 28:30] = True  # 8 px: a 2-px break right across the wall
+    shaved = torch.zeros(40, 60, dtype=torch.bool)
+    shaved[21, 10:18] = True  # the same 8 px off the wall's edge: the rooms stay apart
+    assert skeleton_recall(scored(shaved), target).item() == pytest.approx(0.0, abs=1e-4)
+    assert skeleton_recall(scored(broken), target).item() > 0.03
+    assert LOSSES["ce"](scored(broken), target).item() == pytest.approx(LOSSES["ce"](scored(shaved), target).item())
+    assert LOSSES["recall+ce+skeleton"](scored(broken), target) > LOSSES["recall+ce+skeleton"](scored(shaved), target)
+
+
+def test_train_rejects_an_unknown_loss(tmp_path):
+    from floortopo.segment.neural.train import train
+
+    with pytest.raises(ConfigError, match="loss must be one of"):
+        train(model_name="unet", data="synth:hospital:1", out=tmp_path, loss="dice", progress=False)
+
+
 def test_calibrated_bias_undoes_a_door_prior(tmp_path, monkeypatch):
     import json
 

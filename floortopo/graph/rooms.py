@@ -16,6 +16,7 @@ class Region:
     centre: tuple  # (x, y) contour centre, moved inside the region when the centre falls outside
     polygon: list  # [[x, y], ...] simplified outer contour
     bbox: tuple  # (x, y, w, h)
+    small: bool = False  # below the room floors, kept provisionally (see label_rooms' ``provisional``)
 
 
 def building_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
@@ -79,11 +80,13 @@ def enclosing_footprint(barrier: np.ndarray, radius: int, *, min_inside: float =
 
 
 def label_rooms(free: np.ndarray, *, min_area: float = 100.0, relative_min_area: float = 0.0, simplify: float = 1.5,
-                footprint=None, max_open: float = 0.25):
+                footprint=None, max_open: float = 0.25, provisional: float = 1.0):
     """Label enclosed free space; the outside (regions touching the image border) is label 0.
     Regions under ``min_area`` px, or under ``relative_min_area`` times the median area of the
     regions kept so far, are specks (boxes of furniture drawn as heavy as walls are far smaller
-    than the rooms).
+    than the rooms). With ``provisional`` < 1, regions down to that fraction of both floors are
+    kept too, marked ``small`` (a closet behind its door is as small as a speck: see
+    :func:`doorless_small_rooms`).
 
     With a ``footprint`` (see :func:`building_footprint`), free space outside it is the outside, and
     regions with more than ``max_open`` of their outline on the footprint's edge (a notch of the
@@ -100,19 +103,37 @@ def label_rooms(free: np.ndarray, *, min_area: float = 100.0, relative_min_area:
         free = free & footprint
     n, labels, stats, cents = cv2.connectedComponentsWithStats(free.astype(np.uint8), connectivity=4,
                                                                ltype=cv2.CV_32S)
-    keep = (~border_labels(labels, n)) & (stats[:, cv2.CC_STAT_AREA] >= min_area)
-    keep[0] = False
+    areas = stats[:, cv2.CC_STAT_AREA]
+    candidate = ~border_labels(labels, n)
+    candidate[0] = False
     if footprint is not None:
-        keep &= _open_fraction(labels, n, footprint) <= max_open
-    if relative_min_area and keep.any():
-        areas = stats[:, cv2.CC_STAT_AREA]
-        keep &= areas >= relative_min_area * float(np.median(areas[keep]))
+        candidate &= _open_fraction(labels, n, footprint) <= max_open
+    floor = np.full(n, float(min_area))
+    if relative_min_area and (candidate & (areas >= min_area)).any():
+        floor = np.maximum(floor, relative_min_area * float(np.median(areas[candidate & (areas >= min_area)])))
+    keep = candidate & (areas >= provisional * floor)
     new_ids = np.zeros(n, np.int32)
     new_ids[keep] = np.arange(1, keep.sum() + 1)
     relabelled = new_ids[labels]
-    regions = [describe_region(relabelled, int(new_ids[old]), tuple(int(v) for v in stats[old][:4]),
-                               simplify=simplify) for old in np.flatnonzero(keep)]
+    regions = []
+    for old in np.flatnonzero(keep):
+        r = describe_region(relabelled, int(new_ids[old]), tuple(int(v) for v in stats[old][:4]), simplify=simplify)
+        r.small = bool(areas[old] < floor[old])
+        regions.append(r)
     return relabelled, regions
+
+
+def doorless_small_rooms(regions: list, doors: list, *, door_area: float) -> set:
+    """Labels of the ``small`` regions that are specks after all: a small space is a room (a
+    closet, a WC, a wardrobe drawn shallower than its door is wide) only where a door joins it to
+    another space and its area is at least ``door_area`` times that door's width squared; a sliver
+    beside a door leaf or in a wall has no door of its own, or one far too wide for it."""
+    widest = {}
+    for d in doors:
+        if d.kind == "door":
+            for r in d.rooms:
+                widest[r] = max(widest.get(r, 0.0), d.width)
+    return {r.label for r in regions if r.small and not (r.label in widest and r.area >= door_area * widest[r.label] ** 2)}
 
 
 def _open_fraction(labels: np.ndarray, n: int, footprint: np.ndarray) -> np.ndarray:

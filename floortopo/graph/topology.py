@@ -11,7 +11,7 @@ from ..mapschema import FloorMap
 from .corridors import is_corridor, merge_corridor_pieces, region_shape
 from .doors import add_door_node, find_doors
 from .masks import denoise
-from .rooms import enclosed_fixtures, enclosing_footprint, label_rooms
+from .rooms import doorless_small_rooms, enclosed_fixtures, enclosing_footprint, label_rooms
 from .semantic import name_of, room_texts
 from .skeleton import corridor_graph
 
@@ -32,6 +32,12 @@ class GraphOptions:
     # median rule below (CVC-FP training families, unet maps: room FP 43.5 -> 36.6 %, recall unchanged)
     footprint_fraction: float = 1e-4
     relative_min_area: float = 0.05  # ...and below this fraction of the median room area
+    # ...unless a door leads in and the space is at least closet_door_area * (door width)^2, down to
+    # closet_fraction of those floors: closets and WCs behind their doors (R3D train, truth masks:
+    # rooms 82.2 -> 85.9 %; unet maps 69.6 -> 72.3 %, FP 7.0 % either way; CVC-FP's training
+    # families 60.7 -> 60.2 %, one room; synthetic 93.3 -> 93.5 %)
+    closet_fraction: float = 0.25
+    closet_door_area: float = 0.6
     footprint_gap: float = 6.0  # outer-wall gaps up to this many wall thicknesses still enclose rooms (more
     # where the building would not close otherwise: see enclosing_footprint)
     min_elongation: float = 4.0  # corridor shape rule
@@ -64,10 +70,15 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     min_area = max(options.min_room_area, (options.room_fraction * masks.thickness) ** 2,
                    options.footprint_fraction * float(np.count_nonzero(footprint)))
     labels, regions = label_rooms(masks.free, min_area=min_area, relative_min_area=options.relative_min_area,
-                                  footprint=footprint)
+                                  footprint=footprint, provisional=options.closet_fraction)
     outside = masks.free & ~footprint
     lap("rooms")
     doors = find_doors(masks.door_parts, masks.window_parts, labels, outside)
+    specks = doorless_small_rooms(regions, doors, door_area=options.closet_door_area)
+    if specks:  # the doors again, as they are without the specks
+        labels[np.isin(labels, list(specks))] = 0
+        regions = [r for r in regions if r.label not in specks]
+        doors = find_doors(masks.door_parts, masks.window_parts, labels, outside)
     for d in doors:
         if d.kind == "stray":  # free space again, so a corridor's skeleton runs on through it
             y0, x0, crop = d.pixels

@@ -1,7 +1,8 @@
-"""Losses: the recall loss of eq. (5), cross-entropy, and the deep-supervision sum."""
+"""Losses: the recall loss of eq. (5), cross-entropy, skeleton recall, and the deep-supervision sum."""
 
 from __future__ import annotations
 
+import numpy as np
 import torch
 import torch.nn.functional as F
 
@@ -41,7 +42,35 @@ def recall_and_ce(logp: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
     return recall_loss(logp, target) + cross_entropy(logp, target)
 
 
-LOSSES = {"recall": recall_loss, "ce": cross_entropy, "recall+ce": recall_and_ce}
+def skeleton_recall(logp: torch.Tensor, target: torch.Tensor, classes=(1, 2)) -> torch.Tensor:
+    """Per class in ``classes``, one minus the share of its truth's skeleton (dilated to three pixels
+    across) that the soft prediction covers (Kirchhoff et al., ECCV 2024, "Skeleton Recall Loss").
+
+    A break of a few pixels in a thin wall costs the pixel losses little and joins two rooms in the
+    map; on the skeleton the same break is a large share of the wall's length."""
+    import cv2
+    from skimage.morphology import skeletonize
+
+    labels = target.detach().cpu().numpy()
+    total = logp.new_zeros(())
+    prob = logp.exp()
+    for c in classes:
+        skel = np.stack([cv2.dilate(skeletonize(t == c).astype(np.uint8), np.ones((3, 3), np.uint8)) & (t == c)
+                         for t in labels]).astype(np.float32)
+        n = float(skel.sum())
+        if n > 0:
+            weight = torch.from_numpy(skel).to(logp.device)
+            total = total + 1.0 - (prob[:, c] * weight).sum() / n
+    return total
+
+
+def recall_ce_skeleton(logp: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """:func:`recall_and_ce` plus :func:`skeleton_recall` of walls and doors."""
+    return recall_and_ce(logp, target) + skeleton_recall(logp, target)
+
+
+LOSSES = {"recall": recall_loss, "ce": cross_entropy, "recall+ce": recall_and_ce,
+          "recall+ce+skeleton": recall_ce_skeleton}
 
 
 def supervised_loss(model, logp: torch.Tensor, target: torch.Tensor, *, kind: str = "recall",

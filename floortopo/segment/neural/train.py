@@ -231,7 +231,7 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
           model_args: dict | None = None, progress: bool = True, device: str = "cpu",
           max_minutes: float | None = None, precision: str | None = None, lr: float | None = None,
           restart: bool = False, resize512_share: float | None = None, rotate_share: float | None = None,
-          log=print) -> Path:
+          loss: str | None = None, log=print) -> Path:
     """Train ``model_name`` and write checkpoints under ``out`` (``model.safetensors`` +
     ``config.json`` + ``optimizer.pt`` + ``state.json``), a CSV log and a plot. Returns ``out``.
 
@@ -242,7 +242,8 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
     run goes on along the cycle it was on (``state.json`` keeps the cycle's start and peak).
     ``resize512_share`` overrides the share of crops cut from whole plans resized to 512x512 (the
     paper's test protocol) instead of native-scale ones; ``rotate_share`` the share turned by a random
-    angle (-45 to 45 degrees, on top of the quarter turns and flips every crop gets)."""
+    angle (-45 to 45 degrees, on top of the quarter turns and flips every crop gets); ``loss`` the
+    recipe's loss (a key of :data:`~floortopo.segment.neural.losses.LOSSES`)."""
     import torch
 
     from . import create_model
@@ -255,6 +256,12 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
         if precision not in ("fp32", "bf16"):
             raise ConfigError(f"precision must be fp32 or bf16, got {precision!r}")
         rec = replace(rec, precision=precision)
+    if loss is not None:
+        from .losses import LOSSES
+
+        if loss not in LOSSES:
+            raise ConfigError(f"loss must be one of {sorted(LOSSES)}, got {loss!r}")
+        rec = replace(rec, loss=loss)
     if restart and not resume:
         raise ConfigError("restart begins a new cycle from a checkpoint: pass resume (--resume) too")
     if lr is not None:
