@@ -144,7 +144,7 @@ def to_imdf(fmap: FloorMap, *, origin=None, rotation: float = 0.0) -> dict:
         if not spaces:
             continue
         edge = _boundary_segment(spaces[0], Point(n["x"], n["y"]), float(n.get("width", 20.0)))
-        category = "pedestrian" if n["kind"] == "door" or n.get("type") == "entrance" else "window"
+        category = "pedestrian" if n["kind"] == "door" or n.get("type") in ("entrance", "passage") else "window"
         openings.append(_feature(_feature_id(fmap, n["id"]), "opening", _transform(edge, to),
                                  {"category": category, "level_id": level_id,
                                   "floortopo_id": n["id"], "joins": list(n.get("rooms", ()))}))

@@ -19,7 +19,7 @@ NODE_KINDS = ("room", "corridor", "door", "opening", "intersection")
 #: indoor: room-door; branch: door-intersection; trunk: intersection-intersection; along: door-door,
 #: consecutive doors down one corridor chain (a walk between them need not go round by an intersection)
 EDGE_KINDS = ("indoor", "branch", "trunk", "along")
-OPENING_TYPES = ("window", "entrance")
+OPENING_TYPES = ("window", "entrance", "passage")  # passage: an open way between two spaces, no door drawn
 SPACE_KINDS = ("room", "corridor")
 #: where a map's scale came from: given by the user, read off room dimension text, a dimension line
 #: or a scale bar, or known (a synthetic plan's truth)

@@ -129,6 +129,44 @@ def test_a_closet_behind_its_door_is_a_room_though_a_speck_of_its_size_is_not():
     assert build_map(m, options=GraphOptions(min_room_area=600, closet_fraction=1.0)).rooms[25, 24] in (0, big)
 
 
+def rooms_through_an_opening(gap: int):
+    """Two rooms (x 14..148 and 152..286, y 14..146) whose wall has an opening ``gap`` px high and no
+    door drawn in it; an entrance 30 px wide in the bottom wall gives the plan's door width."""
+    m = np.zeros((160, 300), np.uint8)
+    m[10:14, 10:290] = m[146:150, 10:290] = WALL
+    m[10:150, 10:14] = m[10:150, 286:290] = m[10:150, 148:152] = WALL
+    m[70:70 + gap, 148:152] = 0
+    m[146:150, 60:90] = DOOR
+    return m
+
+
+def test_rooms_run_together_through_a_doorway_wide_opening_are_split_and_joined_by_a_passage():
+    from floortopo.mapschema import validate
+    from floortopo.navigation import route
+
+    topo = build_map(rooms_through_an_opening(24))
+    left, right = topo.rooms[80, 60], topo.rooms[80, 220]
+    assert 0 not in (left, right) and left != right
+    spaces = topo.map.nodes_of("room") + topo.map.nodes_of("corridor")
+    assert len(spaces) == 2
+    passages = [n for n in topo.map.nodes_of("opening") if n["type"] == "passage"]
+    assert len(passages) == 1 and sorted(passages[0]["rooms"]) == sorted(n["id"] for n in spaces)
+    assert 146 <= passages[0]["x"] <= 154 and 70 <= passages[0]["y"] <= 94 and 20 <= passages[0]["width"] <= 28
+    validate(topo.map.to_dict())
+    by_x = sorted(spaces, key=lambda n: n["x"])
+    assert passages[0]["id"] in route(topo.map, by_x[0]["id"], by_x[1]["id"]).path
+    one = build_map(rooms_through_an_opening(24), options=GraphOptions(neck_fraction=0))
+    assert len(one.map.nodes_of("room") + one.map.nodes_of("corridor")) == 1
+
+
+def test_an_opening_as_wide_as_the_rooms_and_a_plan_without_doors_are_not_split():
+    wide = build_map(rooms_through_an_opening(70))  # a U-shaped room: its bend is no neck
+    assert len(wide.map.nodes_of("room") + wide.map.nodes_of("corridor")) == 1
+    doorless = rooms_through_an_opening(24)
+    doorless[doorless == DOOR] = WALL  # no door gives a doorway's width
+    assert len(build_map(doorless).map.nodes_of("room") + build_map(doorless).map.nodes_of("corridor")) == 1
+
+
 def test_pockets_that_outnumber_the_rooms_are_still_not_rooms():
     """A 4 MP building of two rooms with five 169 px pockets astride the wall between them (as a
     scan's window symbols leave in a wall): more pockets than rooms beat the median rule, and

@@ -15,7 +15,7 @@ class DoorRegion:
     width: float  # px, the long side of the region
     rooms: tuple  # room labels it joins (two for a door, one for an exterior opening)
     kind: str  # "door", "opening", or "stray" (joins nothing: its pixels belong to its one room)
-    type: str | None = None  # for openings: "window" or "entrance"
+    type: str | None = None  # for openings: "window", "entrance" or "passage" (between two parts of a split space)
     pixels: tuple = ()  # (y0, x0, bool crop) of the region, so a stage can fill it in
 
 

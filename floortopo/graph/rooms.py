@@ -136,6 +136,81 @@ def doorless_small_rooms(regions: list, doors: list, *, door_area: float) -> set
     return {r.label for r in regions if r.small and not (r.label in widest and r.area >= door_area * widest[r.label] ** 2)}
 
 
+def split_at_necks(labels: np.ndarray, regions: list, *, neck: float, ratio: float, min_area: float):
+    """Split spaces where they narrow to ``neck`` px or less between two parts each at least
+    ``ratio`` times as wide as the neck, and each at least ``min_area`` px: two rooms that a missed
+    wall or door, or an opening drawn without a door, let run together meet at a doorway's width,
+    much narrower than either room. A corridor that narrows a little, or an L-shaped room, does not.
+
+    The parts are the watershed basins of the space's distance transform from the cores that stay
+    once it is eroded by half the neck (``skimage.segmentation.watershed``). Updates ``labels`` in
+    place (the first part keeps its label, the others take new ones); returns ``(regions, cuts)``,
+    a cut being ``(label_a, label_b, (x, y) centre, width px)`` of the line where two parts meet."""
+    import cv2
+
+    out, cuts = [], []
+    next_label = int(labels.max()) + 1
+    half = neck / 2
+    for reg in regions:
+        x, y, w, h = reg.bbox
+        view = labels[y:y + h, x:x + w]
+        mine = view == reg.label
+        dist = cv2.distanceTransform(np.pad(mine, 1).astype(np.uint8), cv2.DIST_L2, 5)[1:-1, 1:-1]
+        n, cores = cv2.connectedComponents((dist > half).astype(np.uint8), connectivity=8)
+        basins = _neck_basins(dist, mine, cores, n, ratio * half, min_area) if n > 2 else None
+        if basins is None:
+            out.append(reg)
+            continue
+        count = int(basins.max())
+        new = np.array([0, reg.label] + list(range(next_label, next_label + count - 1)), np.int32)
+        next_label += count - 1
+        view[mine] = new[basins[mine]]
+        for k in range(1, count + 1):
+            ys, xs = np.nonzero(basins == k)
+            box = (x + int(xs.min()), y + int(ys.min()), int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1))
+            out.append(describe_region(labels, int(new[k]), box))
+        cuts.extend((int(new[a]), int(new[b]), (cx + x, cy + y), width) for a, b, (cx, cy), width in _basin_cuts(basins))
+    return out, cuts
+
+
+def _neck_basins(dist, mine, cores, n: int, min_peak: float, min_area: float):
+    """Basin labels 1..k (k >= 2) of the cores whose peak reaches ``min_peak``, every basin at least
+    ``min_area`` px (the smallest is given up and the rest flooded again until they are); None when
+    fewer than two are left."""
+    from skimage.segmentation import watershed
+
+    peaks = np.zeros(n, np.float32)
+    np.maximum.at(peaks, cores.ravel(), dist.ravel())
+    keep = [i for i in range(1, n) if peaks[i] >= min_peak]
+    while len(keep) >= 2:
+        lut = np.zeros(n, np.int32)
+        lut[keep] = np.arange(1, len(keep) + 1)
+        basins = watershed(-dist, lut[cores], mask=mine)
+        areas = np.bincount(basins.ravel(), minlength=len(keep) + 1)[1:]
+        if areas.min() >= min_area:
+            return basins
+        keep.pop(int(np.argmin(areas)))
+    return None
+
+
+def _basin_cuts(basins: np.ndarray) -> list:
+    """``(a, b, (x, y), width)`` for each pair of basins that touch (4-neighbours): the centre of
+    the pixels of ``a`` along the line where they meet and that line's length."""
+    sides = {}
+    for da, db, (ys, xs) in ((basins[:, :-1], basins[:, 1:], np.nonzero(basins[:, :-1] != basins[:, 1:])),
+                             (basins[:-1, :], basins[1:, :], np.nonzero(basins[:-1, :] != basins[1:, :]))):
+        a, b = da[ys, xs], db[ys, xs]
+        ok = (a > 0) & (b > 0)
+        for u, v, py, px in zip(a[ok], b[ok], ys[ok], xs[ok]):
+            sides.setdefault((min(u, v), max(u, v)), []).append((px, py))
+    cuts = []
+    for (a, b), pts in sorted(sides.items()):
+        pts = np.asarray(pts, float)
+        extent = pts.max(0) - pts.min(0) + 1
+        cuts.append((int(a), int(b), (float(pts[:, 0].mean()), float(pts[:, 1].mean())), float(extent.max())))
+    return cuts
+
+
 def _open_fraction(labels: np.ndarray, n: int, footprint: np.ndarray) -> np.ndarray:
     """Per label: the share of its outline pixels that touch the outside of the footprint."""
     import cv2

@@ -9,9 +9,9 @@ import numpy as np
 
 from ..mapschema import FloorMap
 from .corridors import is_corridor, merge_corridor_pieces, region_shape
-from .doors import add_door_node, find_doors
+from .doors import DoorRegion, add_door_node, find_doors
 from .masks import denoise
-from .rooms import doorless_small_rooms, enclosed_fixtures, enclosing_footprint, label_rooms
+from .rooms import doorless_small_rooms, enclosed_fixtures, enclosing_footprint, label_rooms, split_at_necks
 from .semantic import name_of, room_texts
 from .skeleton import corridor_graph
 
@@ -38,6 +38,16 @@ class GraphOptions:
     # families 60.7 -> 60.2 %, one room; synthetic 93.3 -> 93.5 %)
     closet_fraction: float = 0.25
     closet_door_area: float = 0.6
+    # a space is split where it narrows to neck_fraction * the median door's width between parts
+    # neck_ratio times as wide as that and each at least neck_part of the median space (see
+    # split_at_necks); where no door joins the parts, an opening of type "passage" does. R3D train's
+    # validation tenth, unet maps: rooms 65.6 -> 74.5 %, doors 59.2 -> 70.7 %, rooms by IoU R/P
+    # 63.1/88.4 -> 73.9/89.2; synthetic seed 5000 96.2 -> 96.5 %; CVC-FP's training families rooms
+    # by IoU R/P 52.4/53.8 -> 59.2/48.9 (neck_part 0 gave 58.1/46.4). 0 turns it off; so does a
+    # plan with no doors, which gives no doorway's width
+    neck_fraction: float = 1.0
+    neck_ratio: float = 1.6
+    neck_part: float = 0.25
     footprint_gap: float = 6.0  # outer-wall gaps up to this many wall thicknesses still enclose rooms (more
     # where the building would not close otherwise: see enclosing_footprint)
     min_elongation: float = 4.0  # corridor shape rule
@@ -71,6 +81,12 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
                    options.footprint_fraction * float(np.count_nonzero(footprint)))
     labels, regions = label_rooms(masks.free, min_area=min_area, relative_min_area=options.relative_min_area,
                                   footprint=footprint, provisional=options.closet_fraction)
+    cuts = []
+    door_sides = masks.door_parts.stats[1:, 2:4]
+    if options.neck_fraction > 0 and len(door_sides):
+        neck = options.neck_fraction * float(np.median(door_sides.max(axis=1)))
+        part = max(min_area, options.neck_part * float(np.median([r.area for r in regions]))) if regions else min_area
+        regions, cuts = split_at_necks(labels, regions, neck=neck, ratio=options.neck_ratio, min_area=part)
     outside = masks.free & ~footprint
     lap("rooms")
     doors = find_doors(masks.door_parts, masks.window_parts, labels, outside)
@@ -79,6 +95,7 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
         labels[np.isin(labels, list(specks))] = 0
         regions = [r for r in regions if r.label not in specks]
         doors = find_doors(masks.door_parts, masks.window_parts, labels, outside)
+    doors += _passages(cuts, doors)
     for d in doors:
         if d.kind == "stray":  # free space again, so a corridor's skeleton runs on through it
             y0, x0, crop = d.pixels
@@ -129,6 +146,14 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     return Topology(fmap, labels, timings)
 
 
+def _passages(cuts, doors) -> list:
+    """An opening of type "passage" at each cut between two parts of a split space that no door
+    joins: the way between them is open, so routes go through it."""
+    joined = {frozenset(d.rooms) for d in doors if d.kind == "door"}
+    return [DoorRegion(centre, width, (a, b), "opening", "passage") for a, b, centre, width in cuts
+            if frozenset((a, b)) not in joined]
+
+
 def _space_nodes(fmap, regions, named, corridor_labels, options) -> dict:
     ids, counts = {}, {"room": 0, "corridor": 0}
     for r in regions:
@@ -166,7 +191,7 @@ def _door_nodes(fmap, doors, ids, corridor_labels, graphs, inter_ids) -> None:
     along = {}  # (corridor, chain) -> [(position along the chain, door id, door centre)]
     for d in doors:
         nid = add_door_node(fmap, d, ids.__getitem__)
-        if d.kind != "door":
+        if d.kind != "door" and d.type != "passage":
             continue
         for r in d.rooms:
             space = fmap.node(ids[r])

@@ -36,8 +36,9 @@ def label(node: dict) -> str:
         return str(node["name"])
     if node.get("number"):
         return f"room {node['number']}"
-    return {"corridor": "the corridor", "opening": "the exit", "room": "the unnamed room"}.get(
-        node["kind"], f"the {node['kind']}")
+    if node["kind"] == "opening":
+        return "the opening" if node.get("type") == "passage" else "the exit"
+    return {"corridor": "the corridor", "room": "the unnamed room"}.get(node["kind"], f"the {node['kind']}")
 
 
 def is_type(node: dict, kind: str) -> bool:
