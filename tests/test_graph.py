@@ -154,7 +154,10 @@ def test_rooms_run_together_through_a_doorway_wide_opening_are_split_and_joined_
     assert 146 <= passages[0]["x"] <= 154 and 70 <= passages[0]["y"] <= 94 and 20 <= passages[0]["width"] <= 28
     validate(topo.map.to_dict())
     by_x = sorted(spaces, key=lambda n: n["x"])
-    assert passages[0]["id"] in route(topo.map, by_x[0]["id"], by_x[1]["id"]).path
+    walk = route(topo.map, by_x[0]["id"], by_x[1]["id"])
+    assert passages[0]["id"] in walk.path
+    assert [s.text for s in walk.steps][:2] == ["Leave the unnamed room through the opening.",
+                                               "Go through the opening into the unnamed room."]
     one = build_map(rooms_through_an_opening(24), options=GraphOptions(neck_fraction=0))
     assert len(one.map.nodes_of("room") + one.map.nodes_of("corridor")) == 1
 

@@ -59,7 +59,7 @@ def directions(fmap, route, graph) -> list:
     legs = [_leg_length(graph, path[a:b + 1]) for a, b in zip(keep, keep[1:])]
     width = _corridor_width(fmap)
     passed = [_passed_doors(fmap, graph, path, keep, k, width) for k in range(len(legs))]
-    steps = [Step(points[0]["id"], "none", route.in_unit(legs[0]), _start_text(points[0]))]
+    steps = [Step(points[0]["id"], "none", route.in_unit(legs[0]), _start_text(points[0], points[min(1, len(points) - 1)]))]
     for k in range(1, len(points) - 1):
         here = pos[points[k]["id"]]
         turn = turn_of(np.subtract(here, pos[points[k - 1]["id"]]), np.subtract(pos[points[k + 1]["id"]], here))
@@ -80,9 +80,9 @@ def _corridor_width(fmap) -> float:
     return float(np.median(widths)) if widths else 60.0
 
 
-def _start_text(node) -> str:
+def _start_text(node, after) -> str:
     if node["kind"] == "room":
-        return f"Leave {label(node)} by its door."
+        return f"Leave {label(node)} through the opening." if _is_passage(after) else f"Leave {label(node)} by its door."
     return f"Start at {label(node)}."
 
 
@@ -99,8 +99,13 @@ def _step_text(before, node, after, turn, distance: str, passing: str, passed_be
         text = _which_door(after, turn, passed_before)
     elif node["kind"] == "door":
         text = f"go through the door, {how} and walk {distance}{passing}."
+    elif _is_passage(node) and after["kind"] == "room":
+        text = f"go through the opening into {label(after)}."
+    elif _is_passage(node):
+        text = f"go through the opening, {how} and walk {distance}{passing}."
     elif node["kind"] == "room":
-        text = f"cross {label(node)} to the door {where}."
+        way = "opening" if _is_passage(after) else "door"
+        text = f"cross {label(node)} to the {way} {where}."
     elif node["kind"] == "intersection" and int(node.get("degree", 3)) < 3 and turn == "straight":
         text = f"keep going straight on for {distance}{passing}."
     elif node["kind"] == "intersection":
@@ -109,6 +114,11 @@ def _step_text(before, node, after, turn, distance: str, passing: str, passed_be
     else:
         text = f"at {label(node)}, {how} and walk {distance}{passing}."
     return text[0].upper() + text[1:]
+
+
+def _is_passage(node) -> bool:
+    """An open way between two spaces (an opening of type passage), where no door is drawn."""
+    return node["kind"] == "opening" and node.get("type") == "passage"
 
 
 def _which_door(room, turn: str, passed: dict) -> str:
