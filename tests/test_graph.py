@@ -162,6 +162,25 @@ def test_rooms_run_together_through_a_doorway_wide_opening_are_split_and_joined_
     assert len(one.map.nodes_of("room") + one.map.nodes_of("corridor")) == 1
 
 
+def test_a_room_round_a_desk_is_one_room_but_two_breaks_in_one_wall_still_split():
+    """A desk (a closed outline 30 px thick) in the middle of one room leaves a doorway-wide gap on
+    either side of it: the two halves meet on both sides, so it is one room round the desk. Two
+    breaks in the wall between two rooms leave only a wall-thick piece between them: two rooms."""
+    m = np.zeros((160, 300), np.uint8)
+    m[10:14, 10:290] = m[146:150, 10:290] = WALL
+    m[10:150, 10:14] = m[10:150, 286:290] = WALL
+    m[146:150, 60:90] = DOOR  # an entrance: the plan's door width, 30 px
+    m[36:124, 140:170] = WALL  # the desk's outline, open inside
+    m[40:120, 144:166] = 0
+    desk = build_map(m)
+    assert len(desk.map.nodes_of("room") + desk.map.nodes_of("corridor")) == 1
+    broken = rooms_through_an_opening(0)
+    broken[40:62, 148:152] = broken[100:122, 148:152] = 0  # two 22 px breaks, one wall piece between
+    topo = build_map(broken)
+    assert len(topo.map.nodes_of("room") + topo.map.nodes_of("corridor")) == 2
+    assert topo.rooms[80, 60] != topo.rooms[80, 220]
+
+
 def test_an_opening_as_wide_as_the_rooms_and_a_plan_without_doors_are_not_split():
     wide = build_map(rooms_through_an_opening(70))  # a U-shaped room: its bend is no neck
     assert len(wide.map.nodes_of("room") + wide.map.nodes_of("corridor")) == 1

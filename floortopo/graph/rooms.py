@@ -136,14 +136,18 @@ def doorless_small_rooms(regions: list, doors: list, *, door_area: float) -> set
     return {r.label for r in regions if r.small and not (r.label in widest and r.area >= door_area * widest[r.label] ** 2)}
 
 
-def split_at_necks(labels: np.ndarray, regions: list, *, neck: float, ratio: float, min_area: float):
+def split_at_necks(labels: np.ndarray, regions: list, *, neck: float, ratio: float, min_area: float,
+                   thickness: float):
     """Split spaces where they narrow to ``neck`` px or less between two parts each at least
     ``ratio`` times as wide as the neck, and each at least ``min_area`` px: two rooms that a missed
     wall or door, or an opening drawn without a door, let run together meet at a doorway's width,
     much narrower than either room. A corridor that narrows a little, or an L-shaped room, does not.
 
     The parts are the watershed basins of the space's distance transform from the cores that stay
-    once it is eroded by half the neck (``skimage.segmentation.watershed``). Updates ``labels`` in
+    once it is eroded by half the neck (``skimage.segmentation.watershed``); two parts that meet on
+    both sides of an island more than two wall ``thickness`` es thick (a desk, a counter, a column
+    drawn as an outline) are one room round it, while two breaks in one wall between two rooms
+    leave an island only a wall thick between them. Updates ``labels`` in
     place (the first part keeps its label, the others take new ones); returns ``(regions, cuts)``,
     a cut being ``(label_a, label_b, (x, y) centre, width px)`` of the line where two parts meet."""
     import cv2
@@ -158,6 +162,10 @@ def split_at_necks(labels: np.ndarray, regions: list, *, neck: float, ratio: flo
         dist = cv2.distanceTransform(np.pad(mine, 1).astype(np.uint8), cv2.DIST_L2, 5)[1:-1, 1:-1]
         n, cores = cv2.connectedComponents((dist > half).astype(np.uint8), connectivity=8)
         basins = _neck_basins(dist, mine, cores, n, ratio * half, min_area) if n > 2 else None
+        cut_lines = _basin_cuts(basins) if basins is not None else []
+        if basins is not None and any(pieces > 1 for *_, pieces in cut_lines):
+            basins = _joined_round_islands(basins, cut_lines, thickness)
+            cut_lines = _basin_cuts(basins) if basins is not None else []
         if basins is None:
             out.append(reg)
             continue
@@ -169,7 +177,7 @@ def split_at_necks(labels: np.ndarray, regions: list, *, neck: float, ratio: flo
             ys, xs = np.nonzero(basins == k)
             box = (x + int(xs.min()), y + int(ys.min()), int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1))
             out.append(describe_region(labels, int(new[k]), box))
-        cuts.extend((int(new[a]), int(new[b]), (cx + x, cy + y), width) for a, b, (cx, cy), width in _basin_cuts(basins))
+        cuts.extend((int(new[a]), int(new[b]), (cx + x, cy + y), width) for a, b, (cx, cy), width, _ in cut_lines)
     return out, cuts
 
 
@@ -193,9 +201,37 @@ def _neck_basins(dist, mine, cores, n: int, min_peak: float, min_area: float):
     return None
 
 
+def _joined_round_islands(basins: np.ndarray, cut_lines: list, thickness: float):
+    """``basins`` with the pairs that meet along more than one line round an island thicker than
+    two walls made one again (relabelled 1..k), or None when fewer than two are left."""
+    import cv2
+
+    parent = list(range(int(basins.max()) + 1))
+
+    def root(i):
+        while parent[i] != i:
+            i = parent[i]
+        return i
+
+    for a, b, _, _, pieces in cut_lines:
+        if pieces < 2:
+            continue
+        both = np.pad((basins == a) | (basins == b), 1)
+        island = ~both & ~exterior_mask(~both)
+        if island.any() and cv2.distanceTransform(island.astype(np.uint8), cv2.DIST_L2, 3).max() > thickness:
+            parent[root(b)] = root(a)
+    roots = np.array([root(i) for i in range(len(parent))])
+    _, dense = np.unique(roots, return_inverse=True)  # label 0 (outside the space) stays 0
+    joined = dense.astype(np.int32)[basins]
+    return joined if joined.max() >= 2 else None
+
+
 def _basin_cuts(basins: np.ndarray) -> list:
-    """``(a, b, (x, y), width)`` for each pair of basins that touch (4-neighbours): the centre of
-    the pixels of ``a`` along the line where they meet and that line's length."""
+    """``(a, b, (x, y), width, pieces)`` for each pair of basins that touch (4-neighbours): the
+    centre of the pixels of ``a`` along the line where they meet, that line's length, and how many
+    separate lines it is."""
+    import cv2
+
     sides = {}
     for da, db, (ys, xs) in ((basins[:, :-1], basins[:, 1:], np.nonzero(basins[:, :-1] != basins[:, 1:])),
                              (basins[:-1, :], basins[1:, :], np.nonzero(basins[:-1, :] != basins[1:, :]))):
@@ -205,9 +241,12 @@ def _basin_cuts(basins: np.ndarray) -> list:
             sides.setdefault((min(u, v), max(u, v)), []).append((px, py))
     cuts = []
     for (a, b), pts in sorted(sides.items()):
-        pts = np.asarray(pts, float)
+        pts = np.asarray(pts, int)
+        line = np.zeros(basins.shape, np.uint8)
+        line[pts[:, 1], pts[:, 0]] = 1
+        pieces = cv2.connectedComponents(cv2.dilate(line, np.ones((3, 3), np.uint8)), connectivity=8)[0] - 1
         extent = pts.max(0) - pts.min(0) + 1
-        cuts.append((int(a), int(b), (float(pts[:, 0].mean()), float(pts[:, 1].mean())), float(extent.max())))
+        cuts.append((int(a), int(b), (float(pts[:, 0].mean()), float(pts[:, 1].mean())), float(extent.max()), pieces))
     return cuts
 
 

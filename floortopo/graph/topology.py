@@ -41,13 +41,15 @@ class GraphOptions:
     # a space is split where it narrows to neck_fraction * the median door's width between parts
     # neck_ratio times as wide as that and each at least neck_part of the median space (see
     # split_at_necks); where no door joins the parts, an opening of type "passage" does. R3D train's
-    # validation tenth, unet maps: rooms 65.6 -> 74.5 %, doors 59.2 -> 70.7 %, rooms by IoU R/P
-    # 63.1/88.4 -> 73.9/89.2; synthetic seed 5000 96.2 -> 96.5 %; CVC-FP's training families rooms
-    # by IoU R/P 52.4/53.8 -> 59.2/48.9 (neck_part 0 gave 58.1/46.4). 0 turns it off; so does a
-    # plan with no doors, which gives no doorway's width
+    # validation tenth, unet maps: rooms 65.6 -> 73.2 %, doors 59.2 -> 69.4 %, rooms by IoU R/P
+    # 63.1/88.4 -> 72.6/89.1 (74.5 % rooms with neck_part 0); CVC-FP's training families rooms by IoU
+    # R/P 52.4/53.8 -> 58.6/47.7; synthetic seed 5000 96.2 -> 96.5 %. neck_part 0.15, not 0: a
+    # furnished occupancy map (SIMP Map.png) splits between its desks below it (10 of 12 rooms,
+    # precision 0.83; 0.67 at 0.1). 0 turns splitting off; so does a plan with no doors, which
+    # gives no doorway's width
     neck_fraction: float = 1.0
     neck_ratio: float = 1.6
-    neck_part: float = 0.25
+    neck_part: float = 0.15
     footprint_gap: float = 6.0  # outer-wall gaps up to this many wall thicknesses still enclose rooms (more
     # where the building would not close otherwise: see enclosing_footprint)
     min_elongation: float = 4.0  # corridor shape rule
@@ -86,7 +88,8 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     if options.neck_fraction > 0 and len(door_sides):
         neck = options.neck_fraction * float(np.median(door_sides.max(axis=1)))
         part = max(min_area, options.neck_part * float(np.median([r.area for r in regions]))) if regions else min_area
-        regions, cuts = split_at_necks(labels, regions, neck=neck, ratio=options.neck_ratio, min_area=part)
+        regions, cuts = split_at_necks(labels, regions, neck=neck, ratio=options.neck_ratio, min_area=part,
+                                       thickness=masks.thickness)
     outside = masks.free & ~footprint
     lap("rooms")
     doors = find_doors(masks.door_parts, masks.window_parts, labels, outside)
