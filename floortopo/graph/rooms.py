@@ -144,11 +144,10 @@ def split_at_necks(labels: np.ndarray, regions: list, *, neck: float, ratio: flo
     much narrower than either room. A corridor that narrows a little, or an L-shaped room, does not.
 
     The parts are the watershed basins of the space's distance transform from the cores that stay
-    once it is eroded by half the neck (``skimage.segmentation.watershed``); two parts that meet on
-    both sides of an island more than two wall ``thickness`` es thick (a desk, a counter, a column
-    drawn as an outline) are one room round it, while two breaks in one wall between two rooms
-    leave an island only a wall thick between them. Updates ``labels`` in
-    place (the first part keeps its label, the others take new ones); returns ``(regions, cuts)``,
+    once it is eroded by half the neck (``skimage.segmentation.watershed``). Two parts that meet on
+    both sides of an island thicker than two walls (inscribed radius over ``thickness``: a desk, a
+    counter, a column drawn as an outline) are one room round it; two breaks in one wall between
+    two rooms leave an island only a wall thick between them. Updates ``labels`` in place (the first part keeps its label, the others take new ones); returns ``(regions, cuts)``,
     a cut being ``(label_a, label_b, (x, y) centre, width px)`` of the line where two parts meet."""
     import cv2
 
