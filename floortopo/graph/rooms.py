@@ -227,8 +227,8 @@ def _joined_round_islands(basins: np.ndarray, cut_lines: list, thickness: float)
 
 def _basin_cuts(basins: np.ndarray) -> list:
     """``(a, b, (x, y), width, pieces)`` for each pair of basins that touch (4-neighbours): the
-    centre of the pixels of ``a`` along the line where they meet, that line's length, and how many
-    separate lines it is."""
+    centre of the line where they meet (its pixels on the left or upper side of each touching
+    pair), that line's length, and how many separate lines it is."""
     import cv2
 
     sides = {}
