@@ -189,6 +189,38 @@ def test_an_opening_as_wide_as_the_rooms_and_a_plan_without_doors_are_not_split(
     assert len(build_map(doorless).map.nodes_of("room") + build_map(doorless).map.nodes_of("corridor")) == 1
 
 
+def margin_plan():
+    """Two rooms in 10 px walls with a door between them; a balcony fenced by a 3 px railing behind
+    a door in the outer wall; under the building a dashed 2 px dimension line whose extension lines
+    run up to the wall, so the strip between them closes only over the dashes' gaps."""
+    m = np.zeros((300, 400), np.uint8)
+    m[20:30, 20:300] = m[170:180, 20:300] = WALL
+    m[20:180, 20:30] = m[20:180, 290:300] = m[20:180, 155:165] = WALL
+    m[80:120, 155:165] = DOOR
+    m[40:43, 300:370] = m[140:143, 300:370] = m[40:143, 367:370] = WALL
+    m[70:110, 290:300] = DOOR
+    for x in range(20, 300, 24):
+        m[240:242, x:x + 16] = WALL
+    for x in (20, 155, 298):
+        m[180:250, x:x + 2] = WALL
+    return m
+
+
+def test_a_margin_fenced_by_dimension_lines_is_outside_but_a_railed_balcony_is_a_room():
+    m = margin_plan()
+    fenced = build_map(m, options=GraphOptions(margin_stroke=0))
+    assert fenced.rooms[210, 80] != 0  # without the rule the strip is a space (two, at the extension line)
+    topo = build_map(m)
+    assert topo.rooms[210, 80] == 0 and topo.rooms[210, 220] == 0
+    left, right, balcony = topo.rooms[100, 80], topo.rooms[100, 220], topo.rooms[90, 330]
+    assert len({left, right, balcony} - {0}) == 3
+    assert len(topo.map.nodes_of("room") + topo.map.nodes_of("corridor")) == 3
+    assert len(topo.map.nodes_of("door")) == 2
+    m[20:30, 60:80] = 0  # a stretch of outer wall missed: the room is closed over it, and kept
+    missed = build_map(m)
+    assert missed.rooms[100, 80] != 0 and missed.rooms[210, 80] == 0
+
+
 def test_pockets_that_outnumber_the_rooms_are_still_not_rooms():
     """A 4 MP building of two rooms with five 169 px pockets astride the wall between them (as a
     scan's window symbols leave in a wall): more pockets than rooms beat the median rule, and

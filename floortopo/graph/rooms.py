@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..raster import border_labels, framed
+from ..raster import border_labels, framed, ridge_width
 
 
 @dataclass
@@ -51,6 +51,23 @@ def building_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
         inside = cv2.erode(inside, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * f + 1,) * 2),
                            borderType=cv2.BORDER_CONSTANT, borderValue=0)
     return (inside > 0) | barrier
+
+
+def heavy_strokes(wall: np.ndarray, fraction: float) -> np.ndarray:
+    """The walls less their strokes thinner than ``fraction`` of the heavier walls' width (the upper
+    quartile of the wall strokes by length drawn): the dimension lines, hatching and frame lines a
+    segmenter reads as walls round a building drawn in heavier walls. Where the walls are one weight
+    (a hairline CAD plan) the kernel is under 2 px and the walls come back as they are."""
+    import cv2
+
+    heavy = ridge_width(wall, 0.75) if fraction > 0 else None
+    k = int(fraction * heavy) if heavy else 0
+    if k < 2:
+        return wall
+    kernel = np.ones((k, k), np.uint8)
+    opened = cv2.morphologyEx(wall.astype(np.uint8), cv2.MORPH_OPEN, kernel)
+    # the opening also shaves a heavy wall's ragged edge: give the walls back what lies within k of it
+    return (cv2.dilate(opened, kernel) > 0) & wall
 
 
 def enclosing_footprint(barrier: np.ndarray, radius: int, *, min_inside: float = 0.5) -> np.ndarray:
@@ -247,6 +264,27 @@ def _basin_cuts(basins: np.ndarray) -> list:
         extent = pts.max(0) - pts.min(0) + 1
         cuts.append((int(a), int(b), (float(pts[:, 0].mean()), float(pts[:, 1].mean())), float(extent.max()), pieces))
     return cuts
+
+
+def thinly_closed(labels: np.ndarray, regions: list, heavy: np.ndarray, light: np.ndarray, exterior: np.ndarray,
+                  *, min_share: float) -> set:
+    """Labels of the spaces that only the footprint's gap closing encloses (they meet ``exterior``,
+    the free space joined to the image border) and whose outline runs along ``heavy`` barrier for
+    under ``min_share`` of what it runs along ``heavy`` or ``light`` (thin strokes, the outside):
+    margins fenced by dashed dimension lines and frames, not rooms. A room behind a missed stretch
+    of outer wall still runs along heavy walls on its other sides."""
+    import cv2
+
+    if not regions:
+        return set()
+    n = int(labels.max()) + 1
+    edge = (labels > 0) & (cv2.erode((labels > 0).astype(np.uint8), np.ones((3, 3), np.uint8)) == 0)
+    k = np.ones((3, 3), np.uint8)
+    on_heavy = np.bincount(labels[edge & (cv2.dilate(heavy.astype(np.uint8), k) > 0)], minlength=n)
+    on_light = np.bincount(labels[edge & (cv2.dilate(light.astype(np.uint8), k) > 0)], minlength=n)
+    share = np.divide(on_heavy, on_heavy + on_light, out=np.ones(n), where=on_heavy + on_light > 0)
+    open_ = np.bincount(labels[exterior], minlength=n) > 0
+    return {r.label for r in regions if open_[r.label] and share[r.label] < min_share}
 
 
 def _open_fraction(labels: np.ndarray, n: int, footprint: np.ndarray) -> np.ndarray:

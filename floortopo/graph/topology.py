@@ -11,7 +11,8 @@ from ..mapschema import FloorMap
 from .corridors import is_corridor, merge_corridor_pieces, region_shape
 from .doors import DoorRegion, add_door_node, find_doors
 from .masks import denoise
-from .rooms import doorless_small_rooms, enclosed_fixtures, enclosing_footprint, label_rooms, split_at_necks
+from .rooms import (doorless_small_rooms, enclosed_fixtures, enclosing_footprint, exterior_mask,
+                    heavy_strokes, label_rooms, split_at_necks, thinly_closed)
 from .semantic import name_of, room_texts
 from .skeleton import corridor_graph
 
@@ -52,6 +53,13 @@ class GraphOptions:
     neck_part: float = 0.15
     footprint_gap: float = 6.0  # outer-wall gaps up to this many wall thicknesses still enclose rooms (more
     # where the building would not close otherwise: see enclosing_footprint)
+    # a space the footprint encloses only by closing gaps, and which runs along walls heavier than
+    # margin_stroke * the heavy walls' width for under margin_share of its outline, is a margin fenced
+    # by dimension lines (see thinly_closed). R3D train, unet maps: room FP 8.1 -> 7.5 %, recall
+    # unchanged; CVC-FP's training families rooms by IoU precision 48.5 -> 49.6 %, door FP 142 ->
+    # 133 %; synthetic seed 5000 unchanged (a share of 0.35 keeps half the gain)
+    margin_stroke: float = 0.3
+    margin_share: float = 0.5
     min_elongation: float = 4.0  # corridor shape rule
     min_doors: int = 3
     corner_angle: float = 40.0  # degrees of turn that make a corridor corner
@@ -83,6 +91,8 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
                    options.footprint_fraction * float(np.count_nonzero(footprint)))
     labels, regions = label_rooms(masks.free, min_area=min_area, relative_min_area=options.relative_min_area,
                                   footprint=footprint, provisional=options.closet_fraction)
+    if options.margin_stroke > 0:
+        footprint, regions = _drop_margins(masks, labels, regions, footprint, options)
     cuts = []
     door_sides = masks.door_parts.stats[1:, 2:4]
     if options.neck_fraction > 0 and len(door_sides):
@@ -147,6 +157,19 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     _door_nodes(fmap, doors, ids, corridor_labels, graphs, inter_ids)
     lap("edges")
     return Topology(fmap, labels, timings)
+
+
+def _drop_margins(masks, labels, regions, footprint, options):
+    """The footprint and regions less the margins that thin strokes fence (see
+    :func:`~floortopo.graph.rooms.thinly_closed`); ``labels`` is cleared there in place."""
+    heavy = heavy_strokes(masks.wall, options.margin_stroke) | masks.door | masks.window
+    light = (masks.wall & ~heavy) | (masks.free & ~footprint)
+    margins = thinly_closed(labels, regions, heavy, light, exterior_mask(masks.free), min_share=options.margin_share)
+    if not margins:
+        return footprint, regions
+    footprint = footprint & ~np.isin(labels, list(margins))
+    labels[~footprint] = 0
+    return footprint, [r for r in regions if r.label not in margins]
 
 
 def _passages(cuts, doors) -> list:
