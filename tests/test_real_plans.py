@@ -1,6 +1,7 @@
 """Regression tests on real drawings (``../shared/data/real-dev`` and CVC-FP's validation families),
 with the default configuration a user gets: truth from the plans' own labels or counted by hand.
-None of these plans was trained or tuned on; the floors are the maps we get today, a little below."""
+None of these plans was trained or tuned on, unless a test says so; the floors are the maps we get
+today, a little below."""
 
 from __future__ import annotations
 
@@ -59,3 +60,20 @@ def test_scanned_plan_of_a_family_never_trained_on(data_dir, default_pipeline, p
     assert score.truth == rooms
     assert score.matched >= at_least, score
     assert score.matched >= 0.75 * score.predicted, score
+
+
+def test_the_margin_inside_a_plans_dimension_chains_is_not_a_space(data_dir, default_pipeline):
+    """CVC-FP 10.png (a training-family plan, so a regression test, not a result): its dimension
+    chains, read as walls, fence a strip round the building that the footprint closed over; that
+    strip made 37 % of the mapped space, outside every labelled room and wall. The terrace and the
+    carport, outside the labelled rooms too but fenced by their own lines, make the 22 % left."""
+    from floortopo.datasets import CVCFP
+    from floortopo.graph.rooms import exterior_mask
+
+    plans = CVCFP(data_dir / "cvc-fp", split="train", with_maps=False)
+    sample = plans[plans.ids.index("10")]
+    result = default_pipeline.run(sample.image)
+    building = ~exterior_mask((sample.rooms == 0) & (sample.mask == 0))
+    spaces = result.rooms > 0
+    assert (spaces & ~building).sum() < 0.3 * spaces.sum()
+    assert (spaces & (sample.rooms > 0)).sum() > 0.9 * (sample.rooms > 0).sum()

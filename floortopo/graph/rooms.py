@@ -54,13 +54,14 @@ def building_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
 
 
 def heavy_strokes(wall: np.ndarray, fraction: float) -> np.ndarray:
-    """The walls less their strokes thinner than ``fraction`` of the heavier walls' width (the upper
-    quartile of the wall strokes by length drawn): the dimension lines, hatching and frame lines a
+    """The walls less their strokes thinner than ``fraction`` of the heavier walls' width (the 90th
+    percentile of the wall strokes by length drawn: dimension lines, when a segmenter reads them as
+    walls, can be three quarters of the length drawn): the dimension lines, hatching and frame lines a
     segmenter reads as walls round a building drawn in heavier walls. Where the walls are one weight
     (a hairline CAD plan) the kernel is under 2 px and the walls come back as they are."""
     import cv2
 
-    heavy = ridge_width(wall, 0.75) if fraction > 0 else None
+    heavy = ridge_width(wall, 0.9) if fraction > 0 else None
     k = int(fraction * heavy) if heavy else 0
     if k < 2:
         return wall

@@ -55,9 +55,10 @@ class GraphOptions:
     # where the building would not close otherwise: see enclosing_footprint)
     # a space the footprint encloses only by closing gaps, and which runs along walls heavier than
     # margin_stroke * the heavy walls' width for under margin_share of its outline, is a margin fenced
-    # by dimension lines (see thinly_closed). R3D train, unet maps: room FP 8.1 -> 7.5 %, recall
-    # unchanged; CVC-FP's training families rooms by IoU precision 48.5 -> 49.6 %, door FP 142 ->
-    # 133 %; synthetic seed 5000 unchanged (a share of 0.35 keeps half the gain)
+    # by dimension lines (see thinly_closed). Tuning sets, against no rule: R3D train unet maps room
+    # FP 8.1 -> 7.5 %, recall unchanged; CVC-FP's training families room FP 51.3 -> 46.6 %, door FP
+    # 142 -> 126 %, rooms by IoU R/P 58.1/48.5 -> 57.6/49.8; synthetic unet maps unchanged,
+    # classical's one room of 93 fewer (a doorless hairline room open through its window)
     margin_stroke: float = 0.3
     margin_share: float = 0.5
     min_elongation: float = 4.0  # corridor shape rule
