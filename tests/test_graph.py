@@ -221,6 +221,29 @@ def test_a_margin_fenced_by_dimension_lines_is_outside_but_a_railed_balcony_is_a
     assert missed.rooms[100, 80] != 0 and missed.rooms[210, 80] == 0
 
 
+def test_a_car_in_the_room_is_no_room_though_its_outline_has_a_gap_but_a_closet_in_the_corner_is():
+    """Two rooms with a door between them; in the left one a car, drawn as a closed outline split by
+    its windscreen, with a gap in its side read as a door; in the right one's corner a closet whose
+    door opens into the room."""
+    m = np.zeros((200, 300), np.uint8)
+    m[10:14, 10:290] = m[186:190, 10:290] = WALL
+    m[10:190, 10:14] = m[10:190, 286:290] = m[10:190, 148:152] = WALL
+    m[80:110, 148:152] = DOOR
+    m[186:190, 60:90] = DOOR
+    m[60:140, 50:54] = m[60:140, 96:100] = m[60:64, 50:100] = m[136:140, 50:100] = m[98:102, 50:100] = WALL
+    m[110:130, 50:54] = DOOR
+    m[14:60, 236:240] = m[56:60, 236:286] = WALL
+    m[20:50, 236:240] = DOOR
+    with_car = build_map(m, options=GraphOptions(island_share=0))
+    assert with_car.rooms[80, 75] != 0 and len(with_car.map.nodes_of("door")) == 3
+    topo = build_map(m)
+    assert topo.rooms[80, 75] == 0 and topo.rooms[120, 75] == 0
+    closet, left, right = topo.rooms[30, 260], topo.rooms[160, 75], topo.rooms[160, 220]
+    assert len({closet, left, right} - {0}) == 3
+    assert len(topo.map.nodes_of("room") + topo.map.nodes_of("corridor")) == 3
+    assert sorted(len(d["rooms"]) for d in topo.map.nodes_of("door")) == [2, 2]
+
+
 def test_pockets_that_outnumber_the_rooms_are_still_not_rooms():
     """A 4 MP building of two rooms with five 169 px pockets astride the wall between them (as a
     scan's window symbols leave in a wall): more pockets than rooms beat the median rule, and

@@ -370,3 +370,33 @@ def enclosed_fixtures(labels: np.ndarray, regions: list, doors: list, outside: n
         if len(around) == 1 and not group & by_outside and area[next(iter(around))] > sum(area[g] for g in group):
             found |= group
     return found
+
+
+def islands(labels: np.ndarray, regions: list, doors: list, *, max_share: float) -> set:
+    """Labels of the spaces that lie in a hole of one other space (wholly inside its outline, walls
+    and all) and are under ``max_share`` of its area, and whose doors lead only into it or into
+    each other: a car in its garage, a sofa or a kitchen island drawn closed, columns boxed in a
+    hall. A closet opens off its room too, but its walls stand on the room's outline, not in it."""
+    import cv2
+
+    by_label = {r.label: r for r in regions}
+    host_of = {}
+    for host in sorted(regions, key=lambda r: -r.area):
+        x, y, w, h = host.bbox
+        mine = (labels[y:y + h, x:x + w] == host.label).astype(np.uint8)
+        filled = framed(mine, 1)
+        cv2.floodFill(filled, None, (0, 0), 2)
+        hole = filled[1:-1, 1:-1] == 0
+        if not hole.any():
+            continue
+        inside = np.bincount(labels[y:y + h, x:x + w][hole], minlength=int(labels.max()) + 1)
+        for label in np.flatnonzero(inside):
+            r = by_label.get(int(label))
+            if r is not None and label not in host_of and inside[label] >= 0.9 * r.area and r.area < max_share * host.area:
+                host_of[int(label)] = host.label
+    found = set()
+    for label, host in host_of.items():
+        leads = {o for d in doors if label in d.rooms for o in d.rooms if o != label}
+        if all(o == host or host_of.get(o) == host for o in leads):
+            found.add(label)
+    return found

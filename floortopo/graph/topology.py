@@ -12,7 +12,7 @@ from .corridors import is_corridor, merge_corridor_pieces, region_shape
 from .doors import DoorRegion, add_door_node, find_doors
 from .masks import denoise
 from .rooms import (doorless_small_rooms, enclosed_fixtures, enclosing_footprint, exterior_mask,
-                    heavy_strokes, label_rooms, split_at_necks, thinly_closed)
+                    heavy_strokes, islands, label_rooms, split_at_necks, thinly_closed)
 from .semantic import name_of, room_texts
 from .skeleton import corridor_graph
 
@@ -61,6 +61,11 @@ class GraphOptions:
     # classical's one room of 93 fewer (a doorless hairline room open through its window)
     margin_stroke: float = 0.3
     margin_share: float = 0.5
+    # a space in a hole of one other space and under island_share of its area, whose doors lead only
+    # into it, is furniture drawn closed (see islands). CVC-FP's training families, unet maps: room
+    # FP 46.6 -> 45.0 %, door FP 126 -> 119 % (a car's pieces and doors in its garage), one room of
+    # 190 fewer; R3D train and synthetic unchanged (0.35 and 0.5 the same)
+    island_share: float = 0.2
     min_elongation: float = 4.0  # corridor shape rule
     min_doors: int = 3
     corner_angle: float = 40.0  # degrees of turn that make a corridor corner
@@ -116,9 +121,12 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
             labels[y0:y0 + crop.shape[0], x0:x0 + crop.shape[1]][crop] = d.rooms[0]
     doors = [d for d in doors if d.kind != "stray"]
     fixtures = enclosed_fixtures(labels, regions, doors, outside, reach=masks.thickness + 2)
-    if fixtures:
+    if options.island_share > 0:
+        fixtures |= islands(labels, regions, doors, max_share=options.island_share)
+    if fixtures:  # ...and the "doors" of an island are gaps in its outline
         labels[np.isin(labels, list(fixtures))] = 0
         regions = [r for r in regions if r.label not in fixtures]
+        doors = [d for d in doors if not fixtures & set(d.rooms)]
     lap("doors")
     by_room = room_texts(texts, labels)
     named = {r.label: name_of(by_room.get(r.label, [])) for r in regions}
