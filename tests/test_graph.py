@@ -605,7 +605,8 @@ def test_region_shape_without_holes_measures_what_filling_them_measures():
         crop = mask[ys.min():ys.max() + 1, xs.min():xs.max() + 1]
         framed = np.pad(crop, 1)
         m = fill_small_holes(framed, int(0.25 * crop.sum()))
-        assert region_shape(crop).width == ridge_width(np.pad(m, 1))
+        assert region_shape(crop, width_quantile=0.5).width == ridge_width(np.pad(m, 1))
+        assert region_shape(crop).width == ridge_width(np.pad(m, 1), 0.9)
 
 
 def test_label_parts_numbers_the_kept_pieces_as_labelling_them_alone_would():

@@ -23,7 +23,7 @@ def corridor_width(mask: np.ndarray) -> float:
     """Typical width of a corridor region (twice the median distance-transform ridge), in px."""
     from .corridors import region_shape
 
-    return region_shape(mask).width
+    return region_shape(mask, width_quantile=0.5).width
 
 
 def corridor_graph(mask: np.ndarray, *, width: float | None = None, corner_angle: float = 40.0,

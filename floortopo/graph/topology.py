@@ -14,7 +14,7 @@ from .masks import denoise
 from .rooms import (doorless_small_rooms, enclosed_fixtures, enclosing_footprint, exterior_mask,
                     heavy_strokes, islands, label_rooms, split_at_necks, thinly_closed)
 from .semantic import name_of, room_texts
-from .skeleton import corridor_graph
+from .skeleton import corridor_graph, corridor_width
 
 
 @dataclass(frozen=True)
@@ -156,8 +156,7 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
         r = next(r for r in regions if r.label == label)
         x, y, w, h = r.bbox
         mask = labels[y:y + h, x:x + w] == label
-        width = (shapes[label] if label in shapes else region_shape(mask)).width
-        g = corridor_graph(mask, width=width, corner_angle=options.corner_angle)
+        g = corridor_graph(mask, width=corridor_width(mask), corner_angle=options.corner_angle)
         g.nodes = [(px + x, py + y) for px, py in g.nodes]
         g.edges = [(a, b, length, (np.asarray(poly, float) + [x, y]).tolist()) for a, b, length, poly in g.edges]
         graphs[label] = g
