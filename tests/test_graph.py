@@ -244,6 +244,22 @@ def test_a_car_in_the_room_is_no_room_though_its_outline_has_a_gap_but_a_closet_
     assert sorted(len(d["rooms"]) for d in topo.map.nodes_of("door")) == [2, 2]
 
 
+def test_rooms_in_the_core_a_corridor_loops_round_are_rooms_not_islands():
+    """A ring corridor round a core of eight rooms, each opening onto it and each under a fifth of
+    its area (CMU Gates' labs and toilets): a corridor is no host for islands."""
+    m = np.zeros((260, 1240), np.uint8)
+    m[10:14, 10:1230] = m[246:250, 10:1230] = m[10:250, 10:14] = m[10:250, 1226:1230] = WALL
+    m[54:58, 54:1186] = m[202:206, 54:1186] = m[54:206, 54:58] = m[54:206, 1182:1186] = WALL
+    xs = np.linspace(54, 1182, 9).astype(int)
+    for a, b in zip(xs[:-1], xs[1:]):
+        m[54:206, b:b + 4] = WALL
+        m[54:58, a + 40:a + 70] = DOOR
+    m[246:250, 600:630] = DOOR
+    topo = build_map(m)
+    assert len(topo.map.nodes_of("corridor")) == 1 and len(topo.map.nodes_of("room")) == 8
+    assert len(topo.map.nodes_of("door")) == 8
+
+
 def test_pockets_that_outnumber_the_rooms_are_still_not_rooms():
     """A 4 MP building of two rooms with five 169 px pockets astride the wall between them (as a
     scan's window symbols leave in a wall): more pockets than rooms beat the median rule, and

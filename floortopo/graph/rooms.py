@@ -372,12 +372,17 @@ def enclosed_fixtures(labels: np.ndarray, regions: list, doors: list, outside: n
     return found
 
 
-def islands(labels: np.ndarray, regions: list, doors: list, *, max_share: float) -> set:
+def islands(labels: np.ndarray, regions: list, doors: list, *, max_share: float, max_elongation: float) -> set:
     """Labels of the spaces that lie in a hole of one other space (wholly inside its outline, walls
     and all) and are under ``max_share`` of its area, and whose doors lead only into it or into
     each other: a car in its garage, a sofa or a kitchen island drawn closed, columns boxed in a
-    hall. A closet opens off its room too, but its walls stand on the room's outline, not in it."""
+    hall. A closet opens off its room too, but its walls stand on the room's outline, not in it.
+    A space as long and thin as a corridor (elongation ``max_elongation`` or more, see
+    :func:`~floortopo.graph.corridors.region_shape`) is no host: a corridor loops round a core of
+    rooms (a university floor's labs and toilets)."""
     import cv2
+
+    from .corridors import region_shape
 
     by_label = {r.label: r for r in regions}
     host_of = {}
@@ -388,6 +393,8 @@ def islands(labels: np.ndarray, regions: list, doors: list, *, max_share: float)
         cv2.floodFill(filled, None, (0, 0), 2)
         hole = filled[1:-1, 1:-1] == 0
         if not hole.any():
+            continue
+        if region_shape(mine > 0).elongation >= max_elongation:
             continue
         inside = np.bincount(labels[y:y + h, x:x + w][hole], minlength=int(labels.max()) + 1)
         for label in np.flatnonzero(inside):

@@ -122,7 +122,8 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     doors = [d for d in doors if d.kind != "stray"]
     fixtures = enclosed_fixtures(labels, regions, doors, outside, reach=masks.thickness + 2)
     if options.island_share > 0:
-        fixtures |= islands(labels, regions, doors, max_share=options.island_share)
+        fixtures |= islands(labels, regions, doors, max_share=options.island_share,
+                            max_elongation=options.min_elongation)
     if fixtures:  # ...and the "doors" of an island are gaps in its outline
         labels[np.isin(labels, list(fixtures))] = 0
         regions = [r for r in regions if r.label not in fixtures]
