@@ -242,6 +242,8 @@ def test_a_car_in_the_room_is_no_room_though_its_outline_has_a_gap_but_a_closet_
     assert len({closet, left, right} - {0}) == 3
     assert len(topo.map.nodes_of("room") + topo.map.nodes_of("corridor")) == 3
     assert sorted(len(d["rooms"]) for d in topo.map.nodes_of("door")) == [2, 2]
+    named = build_map(m, texts=[box("Kitchen", 60, 70, 90, 80)])  # a named space in a room is a room
+    assert named.rooms[75, 75] != 0 and named.rooms[120, 75] == 0
 
 
 def test_rooms_in_the_core_a_corridor_loops_round_are_rooms_not_islands():
