@@ -11,8 +11,9 @@ from .semantic import is_corridor_name, text_role
 
 @dataclass(frozen=True)
 class Shape:
-    width: float  # typical width, px (twice the median distance-transform ridge)
+    width: float  # its wider parts' width, px (see region_shape's width_quantile)
     elongation: float  # length / width, with length = area / width
+    median_width: float | None = None  # twice the median ridge; None: as width
 
 
 def region_shape(region_mask: np.ndarray, *, hole_fraction: float = 0.25, width_quantile: float = 0.9) -> Shape:
@@ -27,12 +28,15 @@ def region_shape(region_mask: np.ndarray, *, hole_fraction: float = 0.25, width_
     median, rooms measured as corridors and merged into them: tuning sets, unet maps, median -> 0.9:
     R3D train rooms 74.7 -> 79.1 %, doors 70.9 -> 76.1 %; CVC-FP's training families rooms 68.6 ->
     71.2 %, rooms by IoU R/P 57.6/50.7 -> 63.4/54.3; synthetic seeds 5000 and 9600 rooms 95.5 ->
-    95.8 %, intersections 96.1 % either way with FP 21.1 -> 15.8 % (0.75 and 0.97 gave less)."""
+    95.8 %, intersections 96.1 % either way with FP 21.1 -> 15.8 % (0.75 and 0.97 gave less).
+    ``median_width`` keeps the median, for the rule that a sliver narrower than people walk is no
+    corridor (with the wider width a sliver in a floorplancad plan passed, and ten rooms merged into
+    it)."""
     from ..raster import fill_small_holes, framed, has_holes, ridge_width
 
     area = float(region_mask.sum())
     if area == 0:
-        return Shape(0.0, 0.0)
+        return Shape(0.0, 0.0, 0.0)
     box = framed(region_mask.astype(bool))
     max_hole = int(hole_fraction * area)
     if has_holes(box):
@@ -41,9 +45,11 @@ def region_shape(region_mask: np.ndarray, *, hole_fraction: float = 0.25, width_
         m = np.ones_like(box) if box.size - area <= max_hole else box
     m = m.astype(np.uint8)
     area = float(m.sum())
-    width = ridge_width(framed(m), width_quantile)
+    ridged = framed(m)
+    width = ridge_width(ridged, width_quantile)
     width = 1.0 if width is None else width
-    return Shape(width, area / width / width)
+    median = ridge_width(ridged) if width_quantile != 0.5 else width
+    return Shape(width, area / width / width, 1.0 if median is None else median)
 
 
 def is_corridor(name: str | None, shape: Shape, doors: int, *, min_elongation: float = 4.0,
@@ -55,7 +61,7 @@ def is_corridor(name: str | None, shape: Shape, doors: int, *, min_elongation: f
     """
     if is_corridor_name(name):
         return True
-    if shape.width < min_width:
+    if (shape.width if shape.median_width is None else shape.median_width) < min_width:
         return False  # a sliver between two walls, narrower than people walk
     if shape.elongation >= 3 * min_elongation and doors >= 2 * min_doors and shape.width >= 2 * min_width:
         return True  # no room is that long and thin: a name in it came with a room merged into it
