@@ -68,14 +68,21 @@ def ridge_width(mask: np.ndarray, quantile: float = 0.5) -> float | None:
     """Twice the ``quantile`` (default the median) of ``mask``'s distance-transform ridge: its typical
     stroke width, px (None when it has no ridge, as an empty mask). The ridge runs along each stroke,
     so every width counts by the length drawn at it."""
+    return ridge_widths(mask, (quantile,))[0]
+
+
+def ridge_widths(mask: np.ndarray, quantiles) -> tuple:
+    """:func:`ridge_width` at each of ``quantiles``, from one distance transform."""
     import cv2
 
     mask = np.asarray(mask, np.uint8)
     if mask.size and mask.all():  # no background to measure to (an all-black plan read as wall)
-        return float(min(mask.shape))
+        return (float(min(mask.shape)),) * len(quantiles)
     dist = cv2.distanceTransform(mask, cv2.DIST_L2, 5)
     ridge = dist[(dist > 0) & (dist >= cv2.dilate(dist, np.ones((3, 3), np.uint8)) - 1e-3)]
-    return float(2 * np.quantile(ridge, quantile)) if ridge.size else None
+    if not ridge.size:
+        return (None,) * len(quantiles)
+    return tuple(float(2 * np.quantile(ridge, q)) for q in quantiles)
 
 
 def framed(image: np.ndarray, width: int = 1) -> np.ndarray:

@@ -32,7 +32,7 @@ def region_shape(region_mask: np.ndarray, *, hole_fraction: float = 0.25, width_
     ``median_width`` keeps the median, for the rule that a sliver narrower than people walk is no
     corridor (with the wider width a sliver in a floorplancad plan passed, and ten rooms merged into
     it)."""
-    from ..raster import fill_small_holes, framed, has_holes, ridge_width
+    from ..raster import fill_small_holes, framed, has_holes, ridge_widths
 
     area = float(region_mask.sum())
     if area == 0:
@@ -45,11 +45,8 @@ def region_shape(region_mask: np.ndarray, *, hole_fraction: float = 0.25, width_
         m = np.ones_like(box) if box.size - area <= max_hole else box
     m = m.astype(np.uint8)
     area = float(m.sum())
-    ridged = framed(m)
-    width = ridge_width(ridged, width_quantile)
-    width = 1.0 if width is None else width
-    median = ridge_width(ridged) if width_quantile != 0.5 else width
-    return Shape(width, area / width / width, 1.0 if median is None else median)
+    width, median = (1.0 if w is None else w for w in ridge_widths(framed(m), (width_quantile, 0.5)))
+    return Shape(width, area / width / width, median)
 
 
 def is_corridor(name: str | None, shape: Shape, doors: int, *, min_elongation: float = 4.0,

@@ -274,15 +274,11 @@ def thinly_closed(labels: np.ndarray, regions: list, heavy: np.ndarray, light: n
     under ``min_share`` of what it runs along ``heavy`` or ``light`` (thin strokes, the outside):
     margins fenced by dashed dimension lines and frames, not rooms. A room behind a missed stretch
     of outer wall still runs along heavy walls on its other sides."""
-    import cv2
-
     if not regions:
         return set()
     n = int(labels.max()) + 1
-    edge = (labels > 0) & (cv2.erode((labels > 0).astype(np.uint8), np.ones((3, 3), np.uint8)) == 0)
-    k = np.ones((3, 3), np.uint8)
-    on_heavy = np.bincount(labels[edge & (cv2.dilate(heavy.astype(np.uint8), k) > 0)], minlength=n)
-    on_light = np.bincount(labels[edge & (cv2.dilate(light.astype(np.uint8), k) > 0)], minlength=n)
+    edge = _outline(labels)
+    on_heavy, on_light = (_outline_touching(labels, edge, n, m) for m in (heavy, light))
     share = np.divide(on_heavy, on_heavy + on_light, out=np.ones(n), where=on_heavy + on_light > 0)
     open_ = np.bincount(labels[exterior], minlength=n) > 0
     return {r.label for r in regions if open_[r.label] and share[r.label] < min_share}
@@ -290,13 +286,26 @@ def thinly_closed(labels: np.ndarray, regions: list, heavy: np.ndarray, light: n
 
 def _open_fraction(labels: np.ndarray, n: int, footprint: np.ndarray) -> np.ndarray:
     """Per label: the share of its outline pixels that touch the outside of the footprint."""
+    edge = _outline(labels)
+    total = np.bincount(labels[edge], minlength=n).astype(float)
+    opened = _outline_touching(labels, edge, n, ~footprint)
+    return np.divide(opened, total, out=np.zeros(n), where=total > 0)
+
+
+def _outline(labels: np.ndarray) -> np.ndarray:
+    """The labelled pixels with an unlabelled one among their 8 neighbours."""
     import cv2
 
-    edge = (labels > 0) & (cv2.erode((labels > 0).astype(np.uint8), np.ones((3, 3), np.uint8)) == 0)
-    near_out = cv2.dilate((~footprint).astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
-    total = np.bincount(labels[edge], minlength=n).astype(float)
-    opened = np.bincount(labels[edge & near_out], minlength=n)
-    return np.divide(opened, total, out=np.zeros(n), where=total > 0)
+    return (labels > 0) & (cv2.erode((labels > 0).astype(np.uint8), np.ones((3, 3), np.uint8)) == 0)
+
+
+def _outline_touching(labels: np.ndarray, outline: np.ndarray, n: int, mask: np.ndarray) -> np.ndarray:
+    """Per label 0..n-1: how many of its ``outline`` pixels have a ``mask`` pixel among their 8
+    neighbours (or are one)."""
+    import cv2
+
+    near = cv2.dilate(np.asarray(mask, np.uint8), np.ones((3, 3), np.uint8)) > 0
+    return np.bincount(labels[outline & near], minlength=n)
 
 
 def describe_region(labels: np.ndarray, label: int, bbox: tuple | None = None, *, simplify: float = 1.5) -> Region:
@@ -380,23 +389,18 @@ def islands(labels: np.ndarray, regions: list, doors: list, *, max_share: float,
     A space as long and thin as a corridor (elongation ``max_elongation`` or more, see
     :func:`~floortopo.graph.corridors.region_shape`) is no host: a corridor loops round a core of
     rooms (a university floor's labs and toilets)."""
-    import cv2
-
     from .corridors import region_shape
 
     by_label = {r.label: r for r in regions}
+    n = int(labels.max()) + 1
     host_of = {}
     for host in sorted(regions, key=lambda r: -r.area):
         x, y, w, h = host.bbox
-        mine = (labels[y:y + h, x:x + w] == host.label).astype(np.uint8)
-        filled = framed(mine, 1)
-        cv2.floodFill(filled, None, (0, 0), 2)
-        hole = filled[1:-1, 1:-1] == 0
-        if not hole.any():
+        mine = labels[y:y + h, x:x + w] == host.label
+        hole = ~mine & ~exterior_mask(~mine)
+        if not hole.any() or region_shape(mine).elongation >= max_elongation:
             continue
-        if region_shape(mine > 0).elongation >= max_elongation:
-            continue
-        inside = np.bincount(labels[y:y + h, x:x + w][hole], minlength=int(labels.max()) + 1)
+        inside = np.bincount(labels[y:y + h, x:x + w][hole], minlength=n)
         for label in np.flatnonzero(inside):
             r = by_label.get(int(label))
             if r is not None and label not in host_of and inside[label] >= 0.9 * r.area and r.area < max_share * host.area:

@@ -121,10 +121,10 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
             labels[y0:y0 + crop.shape[0], x0:x0 + crop.shape[1]][crop] = d.rooms[0]
     doors = [d for d in doors if d.kind != "stray"]
     fixtures = enclosed_fixtures(labels, regions, doors, outside, reach=masks.thickness + 2)
-    if options.island_share > 0:  # ...but a space with a name of its own is a room (a kitchen in a hall)
-        named_spaces = {label for label, boxes in room_texts(texts, labels).items() if name_of(boxes)[0]}
-        fixtures |= islands(labels, regions, doors, max_share=options.island_share,
-                            max_elongation=options.min_elongation) - named_spaces
+    found = islands(labels, regions, doors, max_share=options.island_share,
+                    max_elongation=options.min_elongation) if options.island_share > 0 else set()
+    if found:  # ...but a space with a name of its own is a room (a kitchen in a hall)
+        fixtures |= found - {label for label, boxes in room_texts(texts, labels).items() if name_of(boxes)[0]}
     if fixtures:  # ...and the "doors" of an island are gaps in its outline
         labels[np.isin(labels, list(fixtures))] = 0
         regions = [r for r in regions if r.label not in fixtures]
