@@ -22,7 +22,8 @@ from floortopo.datasets import CVCFP, R3D
 from floortopo.datasets.cvcfp import VALIDATION_FAMILIES, style_family
 from floortopo.datasets.truth import truth_map_from_labels
 from floortopo.evaluate import corridors_as_rooms, score_maps
-from floortopo.pipeline import Pipeline, map_features
+from floortopo.graph.topology import map_features
+from floortopo.pipeline import Pipeline
 from floortopo.segment.auto import kept_candidate
 from floortopo.synth import generate_plan
 from floortopo.synth.styles import WALL_FAMILIES
@@ -49,10 +50,11 @@ def tuning_plans(per_family: int = 3):
             yield "cvc-train", s.id, s.image, s.map, True
 
 
-def rule_pick(row: dict, order: tuple, isolated_weight: float, margin: float) -> str:
-    """The candidate ``AutoSegmenter(candidates=order, isolated_weight=, margin=)`` keeps for a row."""
-    counts = [(row[name]["features"]["spaces"], row[name]["features"]["joined"]) for name in order]
-    return order[kept_candidate(counts, isolated_weight=isolated_weight, margin=margin)]
+def rule_pick(row: dict, order: tuple, isolated_weight: float, lumped_weight: float, margin: float) -> str:
+    """The candidate ``AutoSegmenter(candidates=order, isolated_weight=, lumped_weight=, margin=)`` keeps
+    for a row."""
+    return order[kept_candidate([row[name]["features"] for name in order], isolated_weight=isolated_weight,
+                                lumped_weight=lumped_weight, margin=margin)]
 
 
 def rules_table(rows: list, names: list) -> str:
@@ -61,9 +63,11 @@ def rules_table(rows: list, names: list) -> str:
     sets = sorted({r["set"] for r in rows})
     rules = {n: (lambda r, n=n: n) for n in names}
     for order in (tuple(names), tuple(reversed(names))):
-        for w in (0.0, 0.5, 1.0, 2.0):
-            for m in (0.0, 0.1):
-                rules[f"{'>'.join(order)} w{w} m{m}"] = lambda r, o=order, w=w, m=m: rule_pick(r, o, w, m)
+        for w in (0.0, 0.5, 1.0):
+            for lw in (0.0, 0.5, 1.0, 2.0):
+                for m in (0.0, 0.1):
+                    rules[f"{'>'.join(order)} w{w} l{lw} m{m}"] = \
+                        lambda r, o=order, w=w, lw=lw, m=m: rule_pick(r, o, w, lw, m)
     lines = ["| rule | " + " | ".join(sets) + " | mean |", "|---" * (len(sets) + 2) + "|"]
     for label, rule in rules.items():
         tot = collections.defaultdict(lambda: collections.Counter())
@@ -77,8 +81,8 @@ def rules_table(rows: list, names: list) -> str:
 
 def write_rules(rows: list, names: list) -> None:
     text = ("# Which map auto keeps: candidate rules on the tuning rows\n\n"
-            "Rows: `benchmarks/results/chooser.json` (tuning sets only). A rule `a>b wW mM` is "
-            "`AutoSegmenter(candidates=(a, b), isolated_weight=W, margin=M)`. Cells: the mean of "
+            "Rows: `benchmarks/results/chooser.json` (tuning sets only). A rule `a>b wW lL mM` is "
+            "`AutoSegmenter(candidates=(a, b), isolated_weight=W, lumped_weight=L, margin=M)`. Cells: the mean of "
             "(room TP - FP) / truth and (door TP - FP) / truth, %. Tuned on all of these; nothing here is held out.\n\n"
             + rules_table(rows, names) + "\n")
     (Path(__file__).parent / "results" / "chooser.md").write_text(text)

@@ -141,14 +141,3 @@ class Pipeline:
             chosen.append((x0, y0, x1, y1))
         return self.ocr.read_regions(rgb, chosen)
 
-
-def map_features(result: MapResult) -> dict:
-    """What a map says about its own plausibility, with no truth: how many spaces it has, how many of
-    them one can walk between (the largest set joined by doors), how many doors, and how much of the
-    plan is enclosed space."""
-    from .graph.topology import joined_spaces
-
-    fmap = result.map
-    return {"spaces": len(fmap.nodes_of("room")) + len(fmap.nodes_of("corridor")), "joined": joined_spaces(fmap),
-            "doors": len(fmap.nodes_of("door")), "openings": len(fmap.nodes_of("opening")),
-            "enclosed": round(float((result.rooms > 0).mean()), 4)}

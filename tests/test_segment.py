@@ -327,8 +327,8 @@ def test_auto_keeps_the_map_that_holds_together():
         AutoSegmenter(candidates=(Oracle(),), margin=-1).segment(plan.image)
 
 def test_auto_counts_spaces_no_door_reaches_against_a_map():
-    """A segmenter that reads the plan but also walls off closed pockets (hatching read as rooms)
-    loses to one that reads the plan alone, even when it comes first. The pockets sit astride a
+    """A segmenter that reads the plan but also walls off six closed pockets (hatching read as rooms)
+    loses to one that reads the plan alone, even when it comes first (and so wins within a margin). The pockets sit astride a
     room's wall: one inside a single room is furniture, which the graph stage drops itself."""
     from floortopo.classes import WALL
     from floortopo.graph.topology import build_map
@@ -338,12 +338,12 @@ def test_auto_counts_spaces_no_door_reaches_against_a_map():
 
     plan = generate_plan("hospital", seed=4700, index=0)
     pocketed_mask = plan.mask.copy()
-    for room in sorted(plan.map.nodes_of("room"), key=lambda r: -r["area_px"])[:3]:
+    for room in sorted(plan.map.nodes_of("room"), key=lambda r: -r["area_px"])[:6]:
         x, y = int(room["x"]), int(max(py for _, py in room["polygon"]))
         pocketed_mask[y - 35:y + 35, x - 35:x + 35] = WALL
         pocketed_mask[y - 27:y + 27, x - 27:x + 27] = 0
     spaces = lambda m: len(m.nodes_of("room")) + len(m.nodes_of("corridor"))  # noqa: E731
-    assert spaces(build_map(pocketed_mask).map) == spaces(build_map(plan.mask).map) + 3
+    assert spaces(build_map(pocketed_mask).map) == spaces(build_map(plan.mask).map) + 6
 
     class Pocketed(Segmenter):
         name = "pocketed"
@@ -365,6 +365,54 @@ def test_auto_counts_spaces_no_door_reaches_against_a_map():
     assert unweighted.last_choice == "pocketed"  # the same joined spaces: the earlier one is kept
     with pytest.raises(ConfigError, match="isolated_weight"):
         AutoSegmenter(candidates=(Oracle(),), isolated_weight=-1).segment(plan.image)
+
+
+def test_auto_counts_rooms_lumped_into_one_space_against_a_map():
+    """A segmenter that misses a wing's walls (its rooms lumped into one big space, every space
+    still joined) loses to one that reads every wall but also walls off a dozen pockets no door
+    reaches, even when it comes first: on the counts of spaces alone it would win (CVC-FP 3.png,
+    Cleveland Union Terminal)."""
+    from floortopo.classes import WALL
+    from floortopo.graph.topology import build_map, map_features
+    from floortopo.segment.auto import AutoSegmenter
+    from floortopo.segment.base import Segmenter
+    from floortopo.synth import generate_plan
+
+    plan = generate_plan("hospital", seed=4700, index=0)
+    pocketed_mask = plan.mask.copy()
+    for room in sorted(plan.map.nodes_of("room"), key=lambda r: -r["area_px"])[:12]:
+        x, y = int(room["x"]), int(max(py for _, py in room["polygon"]))
+        pocketed_mask[y - 35:y + 35, x - 35:x + 35] = WALL
+        pocketed_mask[y - 27:y + 27, x - 27:x + 27] = 0
+    lumped_mask = plan.mask.copy()
+    ys, xs = np.nonzero(plan.mask)
+    wing = np.zeros(plan.mask.shape, bool)  # the lower left quarter, inside the outer wall
+    wing[(ys.min() + ys.max()) // 2:ys.max() - 20, xs.min() + 20:(xs.min() + xs.max()) // 2] = True
+    lumped_mask[wing] = 0
+    pocketed, lumped = map_features(build_map(pocketed_mask)), map_features(build_map(lumped_mask))
+    assert pocketed["joined"] > lumped["joined"] > pocketed["joined"] - 0.5 * (pocketed["spaces"] - pocketed["joined"])
+    assert lumped["largest"] > 3 * pocketed["largest"]
+
+    class Pocketed(Segmenter):
+        name = "pocketed"
+
+        def _segment(self, rgb):
+            return pocketed_mask.copy()
+
+    class Lumped(Segmenter):
+        name = "lumped"
+
+        def _segment(self, rgb):
+            return lumped_mask.copy()
+
+    auto = AutoSegmenter(candidates=(Lumped(), Pocketed()))
+    auto.segment(plan.image)
+    assert auto.last_choice == "pocketed"
+    by_counts = AutoSegmenter(candidates=(Lumped(), Pocketed()), lumped_weight=0)
+    by_counts.segment(plan.image)
+    assert by_counts.last_choice == "lumped"
+    with pytest.raises(ConfigError, match="lumped_weight"):
+        AutoSegmenter(candidates=(Pocketed(),), lumped_weight=-1).segment(plan.image)
 
 
 def test_classical_reads_hairline_walls_beside_heavier_strokes():

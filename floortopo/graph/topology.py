@@ -297,3 +297,16 @@ def joined_spaces(fmap) -> int:
         if len(d.get("rooms", ())) == 2:
             g.add_edge(*d["rooms"])
     return max((len(c) for c in nx.connected_components(g)), default=0)
+
+
+def map_features(built) -> dict:
+    """What a map says about its own plausibility, with no truth, for a :class:`Topology` or a
+    pipeline result: how many spaces it has, how many of them one can walk between (the largest set
+    joined by doors), how many doors, how much of the plan is enclosed space, and how much of that
+    space its largest space holds (a segmenter that misses walls lumps rooms into one)."""
+    fmap, labels = built.map, built.rooms
+    areas = np.bincount(labels.ravel())[1:]
+    return {"spaces": len(fmap.nodes_of("room")) + len(fmap.nodes_of("corridor")), "joined": joined_spaces(fmap),
+            "doors": len(fmap.nodes_of("door")), "openings": len(fmap.nodes_of("opening")),
+            "enclosed": round(float((labels > 0).mean()), 4),
+            "largest": round(float(areas.max() / areas.sum()), 4) if areas.sum() else 0.0}

@@ -2,11 +2,12 @@
 
 Each candidate's class map goes through the graph stages (no OCR) and is scored by how well its map
 holds together: the spaces in its largest set joined by doors, less ``isolated_weight`` for each
-space cut off from that set — a segmenter that misreads a drawing style leaves rooms merged, leaking
-outside or cut off, or invents spaces no door reaches (hatching read as rooms). Within ``margin``
-of the best, the earlier candidate wins. The rule was chosen on tuning plans only
-(``benchmarks/chooser.py``): classical first (it is exact on the drawings it knows), the isolation
-weight 0.5, no margin.
+space cut off from that set, the whole scaled down by the share of the enclosed space that its
+largest space holds — a segmenter that misreads a drawing style leaves rooms merged into one
+(walls missed), leaking outside or cut off, or invents spaces no door reaches (hatching read as
+rooms). Within ``margin`` of the best, the earlier candidate wins. The rule was chosen on tuning
+plans only (``benchmarks/chooser.py``): classical first (it is exact on the drawings it knows),
+the isolation weight 0.5, the lumping weight 1, a margin of 0.1.
 """
 
 from __future__ import annotations
@@ -26,15 +27,20 @@ class AutoSegmenter(Segmenter):
         A later candidate's score must exceed the best earlier one's by ``margin`` times its size.
     isolated_weight : float
         What each space that no door joins to the rest costs a map's score.
+    lumped_weight : float
+        How much a map's score loses, as a share of itself, per share of the enclosed space that its
+        largest space holds.
     """
 
     name = "auto"
     description = "Runs classical and unet and keeps the map that holds together best."
 
-    def __init__(self, *, candidates: tuple = ("classical", "unet"), margin: float = 0.0, isolated_weight: float = 0.5):
+    def __init__(self, *, candidates: tuple = ("classical", "unet"), margin: float = 0.1, isolated_weight: float = 0.5,
+                 lumped_weight: float = 1.0):
         self.candidates = candidates
         self.margin = margin
         self.isolated_weight = isolated_weight
+        self.lumped_weight = lumped_weight
         self._segmenters = None
         self.last_choice = None  # the name the last plan was segmented by
 
@@ -45,7 +51,7 @@ class AutoSegmenter(Segmenter):
                 not all((isinstance(c, str) and c != "auto") or isinstance(c, Segmenter) for c in self.candidates):
             raise ConfigError(f"The 'candidates' parameter of AutoSegmenter must be a list of segmenter names "
                               f"(not 'auto') or segmenters. Got {self.candidates!r} instead.")
-        for key in ("margin", "isolated_weight"):
+        for key in ("margin", "isolated_weight", "lumped_weight"):
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0:
                 raise ConfigError(f"The '{key}' parameter of AutoSegmenter must be a number >= 0. Got {value!r} instead.")
@@ -62,27 +68,25 @@ class AutoSegmenter(Segmenter):
 
     def _choose(self, rgb: np.ndarray) -> tuple[int, np.ndarray]:
         """(index of the candidate kept, its class map for maps)."""
-        from ..graph.topology import build_map, joined_spaces
+        from ..graph.topology import build_map, map_features
 
         built = self._built()
-        outcomes = []  # (class map, spaces, joined), in candidate order
-        for _, seg in built:
-            classes = seg.map_classes(rgb)
-            fmap = build_map(classes).map
-            outcomes.append((classes, len(fmap.nodes_of("room")) + len(fmap.nodes_of("corridor")), joined_spaces(fmap)))
-        k = kept_candidate([(spaces, joined) for _, spaces, joined in outcomes],
-                           isolated_weight=self.isolated_weight, margin=self.margin)
+        outcomes = [seg.map_classes(rgb) for _, seg in built]
+        k = kept_candidate([map_features(build_map(classes)) for classes in outcomes], isolated_weight=self.isolated_weight,
+                           lumped_weight=self.lumped_weight, margin=self.margin)
         self.last_choice = built[k][0]
-        return k, outcomes[k][0]
+        return k, outcomes[k]
 
 
-def kept_candidate(counts, *, isolated_weight: float, margin: float) -> int:
-    """Which of the candidates, given as ``(spaces, joined)`` in order of preference, auto keeps: the
-    score is ``joined - isolated_weight * (spaces - joined)``, and a later candidate must beat the
-    best earlier one by ``margin`` times its size."""
+def kept_candidate(features, *, isolated_weight: float, lumped_weight: float, margin: float) -> int:
+    """Which of the candidates, given as their maps' :func:`~floortopo.graph.topology.map_features` in
+    order of preference, auto keeps. A map's score is ``joined - isolated_weight * (spaces - joined)``,
+    less ``lumped_weight`` times the share of the enclosed space its largest space holds of that
+    score's size; a later candidate must beat the best earlier one by ``margin`` times its size."""
     best = None
-    for k, (spaces, joined) in enumerate(counts):
-        score = joined - isolated_weight * (spaces - joined)
+    for k, f in enumerate(features):
+        score = f["joined"] - isolated_weight * (f["spaces"] - f["joined"])
+        score -= lumped_weight * f["largest"] * abs(score)
         if best is None or score > best[0] + margin * abs(best[0]) + 1e-9:
             best = (score, k)
     return best[1]
