@@ -78,3 +78,19 @@ def test_the_margin_inside_a_plans_dimension_chains_is_not_a_space(data_dir, def
     spaces = result.rooms > 0
     assert (spaces & ~building).sum() < 0.3 * spaces.sum()
     assert (spaces & (sample.rooms > 0)).sum() > 0.85 * (sample.rooms > 0).sum()
+
+
+def test_a_public_building_keeps_its_halls_and_rooms_apart(data_dir, default_pipeline):
+    """Cleveland Union Terminal (a scanned historic plan): six spaces named on the plan, each its own
+    space in the map (points placed by hand on their names), and no space holding half of the mapped
+    floor. Unet's class map alone lumps the hotel, the ticket lobby and the shop space into one space
+    with 63 % of the floor, and auto kept it until its score counted lumping (the plan prompted that
+    rule, so this is a regression test, not a result)."""
+    names = {"Hotel Cleveland": (755, 422), "Ticket Lobby": (1311, 1111), "Baggage Room": (622, 1722),
+             "Waiting Room": (1082, 1667), "Mechanical Equipment": (1867, 1655), "Shop Space": (1822, 1155)}
+    result = default_pipeline.run(data_dir / "real-dev" / "wikimedia-cleveland-union-terminal" / "floor_1" / "raw.jpg")
+    assert result.rooms.shape == (2144, 2784)
+    spaces = {name: int(result.rooms[y, x]) for name, (x, y) in names.items()}
+    assert 0 not in spaces.values() and len(set(spaces.values())) == len(names), spaces
+    areas = np.bincount(result.rooms.ravel())[1:]
+    assert areas.max() < 0.5 * areas.sum()
