@@ -9,7 +9,7 @@ from floortopo.classes import DOOR, WALL, WINDOW
 from floortopo.errors import InvalidImageError
 from floortopo.graph import corridor_graph, denoise, find_doors, label_rooms, name_of, text_role
 from floortopo.graph.corridors import Shape, is_corridor, region_shape
-from floortopo.graph.rooms import exterior_mask
+from floortopo.graph.rooms import enclosed_fixtures, exterior_mask
 from floortopo.graph.topology import GraphOptions, build_map
 from floortopo.ocr import TextBox
 
@@ -101,6 +101,29 @@ def test_furniture_drawn_closed_is_not_a_room_but_a_doorless_closet_by_the_outer
     assert len(rooms) == 3
     assert topo.rooms[75, 50] == topo.rooms[75, 75] == 0  # the car's two insides
     assert topo.rooms[25, 210] not in (0, topo.rooms[100, 170])  # the closet stays a space of its own
+
+
+def test_offices_drawn_closed_along_a_corridor_are_rooms_not_furniture():
+    """An evacuation plan's way of drawing: a corridor with an entrance, and below it a row of five
+    offices drawn closed, no doors, against an outer wall thicker than the rule looks across. Each
+    office touches the corridor only, as a car in its garage touches its garage; but together they
+    take three quarters of the corridor's area, and furniture is smaller than half its room."""
+    m = np.zeros((150, 440), np.uint8)
+    m[10:24, 10:430] = m[110:124, 10:430] = m[10:124, 10:24] = m[10:124, 416:430] = WALL
+    m[10:24, 200:230] = DOOR  # the entrance
+    m[70:74, 24:416] = WALL  # the corridor's lower wall
+    for x in (100, 178, 256, 336):
+        m[74:110, x:x + 4] = WALL
+    topo = build_map(m)
+    offices = {int(topo.rooms[90, x]) for x in (60, 140, 215, 295, 375)}
+    assert 0 not in offices and len(offices) == 5
+    assert topo.rooms[45, 200] not in offices
+    masks = denoise(m)
+    labels, regions = label_rooms(masks.free, min_area=100)
+    outside = exterior_mask(masks.free)
+    doors = find_doors(masks.door, masks.window, labels, outside)
+    as_furniture = enclosed_fixtures(labels, regions, doors, outside, reach=masks.thickness + 2, max_share=1.0)
+    assert {int(labels[90, x]) for x in (60, 140, 215, 295, 375)} <= as_furniture  # the rule without the share
 
 
 def test_a_closet_behind_its_door_is_a_room_though_a_speck_of_its_size_is_not():

@@ -339,13 +339,15 @@ def exterior_mask(free: np.ndarray) -> np.ndarray:
 
 
 def enclosed_fixtures(labels: np.ndarray, regions: list, doors: list, outside: np.ndarray, *,
-                      reach: float) -> set:
+                      reach: float, max_share: float = 0.5) -> set:
     """Labels of spaces that are furniture drawn closed, not rooms: spaces with no door or opening
     of any kind which, together with the door-less spaces they touch, have across the lines round
-    them (within ``reach`` px) one other space only, larger than all of them, and not the outside.
-    A car in a garage (its body and windows three such spaces), a bath tub, a counter or a fireplace
-    drawn as a closed outline seals off free space like this; a room has a way in, or walls shared
-    with two spaces.
+    them (within ``reach`` px) one other space only, and not the outside, and take under
+    ``max_share`` of that space's area. A car in a garage (its body and windows three such
+    spaces), a bath tub, a counter or a fireplace drawn as a closed outline seals off free space
+    like this; a room has a way in, or walls shared with two spaces. Furniture is smaller than half
+    the room it stands in: a row of offices drawn closed along a corridor, with no doors drawn (an
+    evacuation plan), is rooms, though a thick outer wall hides the outside behind them.
     """
     import cv2
 
@@ -376,7 +378,8 @@ def enclosed_fixtures(labels: np.ndarray, regions: list, doors: list, outside: n
                 todo.extend(n for n in near[label] if n in near)
         seen |= group
         around = set().union(*(near[g] for g in group)) - group
-        if len(around) == 1 and not group & by_outside and area[next(iter(around))] > sum(area[g] for g in group):
+        host = next(iter(around)) if len(around) == 1 else None
+        if host is not None and not group & by_outside and sum(area[g] for g in group) < max_share * area[host]:
             found |= group
     return found
 
