@@ -4,7 +4,7 @@ import sys
 import numpy as np
 import pytest
 
-from floortopo.classes import to_paper_classes
+from floortopo.classes import WALL, to_paper_classes
 from floortopo.errors import ConfigError, UnknownComponentError
 from floortopo.metrics import confusion, scores
 from floortopo.segment import create_segmenter, list_segmenters
@@ -292,79 +292,71 @@ def test_classical_finds_faint_blurred_outline_walls_and_their_doors():
         assert (out[box] == 2).mean() > 0.6, f"the door at {box} was missed"
 
 
+def fixed_segmenter(name: str, mask: np.ndarray):
+    """A segmenter called ``name`` that reads ``mask`` from any plan."""
+    from floortopo.segment.base import Segmenter
+
+    class Fixed(Segmenter):
+        def _segment(self, rgb):
+            return mask.copy()
+
+    seg = Fixed()
+    seg.name = name
+    return seg
+
+
+def with_pockets(plan, count: int) -> np.ndarray:
+    """The plan's truth mask with a closed pocket astride the lower wall of each of its ``count``
+    largest rooms (hatching read as rooms: spaces no door reaches)."""
+    mask = plan.mask.copy()
+    for room in sorted(plan.map.nodes_of("room"), key=lambda r: -r["area_px"])[:count]:
+        x, y = int(room["x"]), int(max(py for _, py in room["polygon"]))
+        mask[y - 35:y + 35, x - 35:x + 35] = WALL
+        mask[y - 27:y + 27, x - 27:x + 27] = 0
+    return mask
+
+
 def test_auto_keeps_the_map_that_holds_together():
     """Of a segmenter that sees nothing and one that sees the plan, auto keeps the second's class
     map, whichever comes first; of two equally good ones, the first."""
     from floortopo.segment.auto import AutoSegmenter
-    from floortopo.segment.base import Segmenter
     from floortopo.synth import generate_plan
 
     plan = generate_plan("hospital", seed=4700, index=0)
-
-    class Blind(Segmenter):
-        name = "blind"
-
-        def _segment(self, rgb):
-            return np.zeros(rgb.shape[:2], np.uint8)
-
-    class Oracle(Segmenter):
-        name = "oracle"
-
-        def _segment(self, rgb):
-            return plan.mask.copy()
-
-    for order in ((Blind(), Oracle()), (Oracle(), Blind())):
+    blind, oracle = fixed_segmenter("blind", np.zeros_like(plan.mask)), fixed_segmenter("oracle", plan.mask)
+    for order in ((blind, oracle), (oracle, blind)):
         auto = AutoSegmenter(candidates=order)
         assert np.array_equal(auto.segment(plan.image), plan.mask) and auto.last_choice == "oracle"
-    twin = Oracle()
-    twin.name = "twin"
-    auto = AutoSegmenter(candidates=(Oracle(), twin))
+    auto = AutoSegmenter(candidates=(oracle, fixed_segmenter("twin", plan.mask)))
     auto.segment(plan.image)
     assert auto.last_choice == "oracle"
     with pytest.raises(ConfigError, match="candidates"):
         AutoSegmenter(candidates=("auto",)).segment(plan.image)
     with pytest.raises(ConfigError, match="margin"):
-        AutoSegmenter(candidates=(Oracle(),), margin=-1).segment(plan.image)
+        AutoSegmenter(candidates=(oracle,), margin=-1).segment(plan.image)
+
 
 def test_auto_counts_spaces_no_door_reaches_against_a_map():
     """A segmenter that reads the plan but also walls off six closed pockets (hatching read as rooms)
-    loses to one that reads the plan alone, even when it comes first (and so wins within a margin). The pockets sit astride a
-    room's wall: one inside a single room is furniture, which the graph stage drops itself."""
-    from floortopo.classes import WALL
+    loses to one that reads the plan alone, even when it comes first (and so wins ties). The pockets
+    sit astride a room's wall: one inside a single room is furniture, which the graph stage drops."""
     from floortopo.graph.topology import build_map
     from floortopo.segment.auto import AutoSegmenter
-    from floortopo.segment.base import Segmenter
     from floortopo.synth import generate_plan
 
     plan = generate_plan("hospital", seed=4700, index=0)
-    pocketed_mask = plan.mask.copy()
-    for room in sorted(plan.map.nodes_of("room"), key=lambda r: -r["area_px"])[:6]:
-        x, y = int(room["x"]), int(max(py for _, py in room["polygon"]))
-        pocketed_mask[y - 35:y + 35, x - 35:x + 35] = WALL
-        pocketed_mask[y - 27:y + 27, x - 27:x + 27] = 0
+    pocketed_mask = with_pockets(plan, 6)
     spaces = lambda m: len(m.nodes_of("room")) + len(m.nodes_of("corridor"))  # noqa: E731
     assert spaces(build_map(pocketed_mask).map) == spaces(build_map(plan.mask).map) + 6
-
-    class Pocketed(Segmenter):
-        name = "pocketed"
-
-        def _segment(self, rgb):
-            return pocketed_mask.copy()
-
-    class Oracle(Segmenter):
-        name = "oracle"
-
-        def _segment(self, rgb):
-            return plan.mask.copy()
-
-    auto = AutoSegmenter(candidates=(Pocketed(), Oracle()))
+    pocketed, oracle = fixed_segmenter("pocketed", pocketed_mask), fixed_segmenter("oracle", plan.mask)
+    auto = AutoSegmenter(candidates=(pocketed, oracle))
     auto.segment(plan.image)
     assert auto.last_choice == "oracle"
-    unweighted = AutoSegmenter(candidates=(Pocketed(), Oracle()), isolated_weight=0)
+    unweighted = AutoSegmenter(candidates=(pocketed, oracle), isolated_weight=0)
     unweighted.segment(plan.image)
     assert unweighted.last_choice == "pocketed"  # the same joined spaces: the earlier one is kept
     with pytest.raises(ConfigError, match="isolated_weight"):
-        AutoSegmenter(candidates=(Oracle(),), isolated_weight=-1).segment(plan.image)
+        AutoSegmenter(candidates=(oracle,), isolated_weight=-1).segment(plan.image)
 
 
 def test_auto_counts_rooms_lumped_into_one_space_against_a_map():
@@ -372,19 +364,12 @@ def test_auto_counts_rooms_lumped_into_one_space_against_a_map():
     still joined) loses to one that reads every wall but also walls off a dozen pockets no door
     reaches, even when it comes first: on the counts of spaces alone it would win (CVC-FP 3.png,
     Cleveland Union Terminal)."""
-    from floortopo.classes import WALL
     from floortopo.graph.topology import build_map, map_features
     from floortopo.segment.auto import AutoSegmenter
-    from floortopo.segment.base import Segmenter
     from floortopo.synth import generate_plan
 
     plan = generate_plan("hospital", seed=4700, index=0)
-    pocketed_mask = plan.mask.copy()
-    for room in sorted(plan.map.nodes_of("room"), key=lambda r: -r["area_px"])[:12]:
-        x, y = int(room["x"]), int(max(py for _, py in room["polygon"]))
-        pocketed_mask[y - 35:y + 35, x - 35:x + 35] = WALL
-        pocketed_mask[y - 27:y + 27, x - 27:x + 27] = 0
-    lumped_mask = plan.mask.copy()
+    pocketed_mask, lumped_mask = with_pockets(plan, 12), plan.mask.copy()
     ys, xs = np.nonzero(plan.mask)
     wing = np.zeros(plan.mask.shape, bool)  # the lower left quarter, inside the outer wall
     wing[(ys.min() + ys.max()) // 2:ys.max() - 20, xs.min() + 20:(xs.min() + xs.max()) // 2] = True
@@ -392,27 +377,15 @@ def test_auto_counts_rooms_lumped_into_one_space_against_a_map():
     pocketed, lumped = map_features(build_map(pocketed_mask)), map_features(build_map(lumped_mask))
     assert pocketed["joined"] > lumped["joined"] > pocketed["joined"] - 0.5 * (pocketed["spaces"] - pocketed["joined"])
     assert lumped["largest"] > 3 * pocketed["largest"]
-
-    class Pocketed(Segmenter):
-        name = "pocketed"
-
-        def _segment(self, rgb):
-            return pocketed_mask.copy()
-
-    class Lumped(Segmenter):
-        name = "lumped"
-
-        def _segment(self, rgb):
-            return lumped_mask.copy()
-
-    auto = AutoSegmenter(candidates=(Lumped(), Pocketed()))
+    order = (fixed_segmenter("lumped", lumped_mask), fixed_segmenter("pocketed", pocketed_mask))
+    auto = AutoSegmenter(candidates=order)
     auto.segment(plan.image)
     assert auto.last_choice == "pocketed"
-    by_counts = AutoSegmenter(candidates=(Lumped(), Pocketed()), lumped_weight=0)
+    by_counts = AutoSegmenter(candidates=order, lumped_weight=0)
     by_counts.segment(plan.image)
     assert by_counts.last_choice == "lumped"
     with pytest.raises(ConfigError, match="lumped_weight"):
-        AutoSegmenter(candidates=(Pocketed(),), lumped_weight=-1).segment(plan.image)
+        AutoSegmenter(candidates=order, lumped_weight=-1).segment(plan.image)
 
 
 def test_classical_reads_hairline_walls_beside_heavier_strokes():
