@@ -6,7 +6,7 @@
 For plans of *tuning* sets only (varied style seed 5000, hospital/residential presets seed 9600, the
 last tenth of R3D's train split, CVC-FP's training families), each segmenter's map (OCR off) is
 scored against the truth and described by the features the rule may use (see
-``floortopo.pipeline.map_features``). Candidate rules are then scored on these rows
+``floortopo.graph.topology.map_features``). Candidate rules are then scored on these rows
 (``benchmarks/results/chooser.md``) and the best one set as ``AutoSegmenter``'s defaults by hand;
 test sets never enter.
 """
