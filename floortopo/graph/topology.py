@@ -158,7 +158,8 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
         r = next(r for r in regions if r.label == label)
         x, y, w, h = r.bbox
         mask = labels[y:y + h, x:x + w] == label
-        g = corridor_graph(mask, width=corridor_width(mask), corner_angle=options.corner_angle)
+        width = shapes[label].median_width if label in shapes else corridor_width(mask)  # measured above
+        g = corridor_graph(mask, width=width, corner_angle=options.corner_angle)
         g.nodes = [(px + x, py + y) for px, py in g.nodes]
         g.edges = [(a, b, length, (np.asarray(poly, float) + [x, y]).tolist()) for a, b, length, poly in g.edges]
         graphs[label] = g
