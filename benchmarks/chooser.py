@@ -18,36 +18,43 @@ import collections
 import json
 from pathlib import Path
 
+import cv2
+import numpy as np
+
+from floortopo.classes import to_paper_classes
 from floortopo.datasets import CVCFP, R3D
 from floortopo.datasets.cvcfp import VALIDATION_FAMILIES, style_family
 from floortopo.datasets.truth import truth_map_from_labels
 from floortopo.evaluate import corridors_as_rooms, score_maps
-from floortopo.graph.topology import map_features
+from floortopo.graph.topology import build_map, map_features
+from floortopo.metrics import confusion, scores
 from floortopo.pipeline import Pipeline
+from floortopo.segment import create_segmenter
 from floortopo.segment.auto import kept_candidate
 from floortopo.synth import generate_plan
 from floortopo.synth.styles import WALL_FAMILIES
 
 DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
+RESULTS = Path(__file__).parent / "results"
 
 
 def tuning_plans(per_family: int = 3):
     for i, fam in enumerate(WALL_FAMILIES * per_family):
         plan = generate_plan("varied", seed=5000, index=i, family=fam)
-        yield f"varied-{fam}", plan.id, plan.image, plan.map, False
+        yield f"varied-{fam}", plan.id, plan.image, plan.map, False, plan.mask
     for style in ("hospital", "residential"):
         for i in range(6):
             plan = generate_plan(style, seed=9600, index=i)
-            yield style, plan.id, plan.image, plan.map, False
+            yield style, plan.id, plan.image, plan.map, False, plan.mask
     train = R3D(DATA / "r3d", split="train")
     for k in range(len(train) - 18, len(train)):  # the validation tenth of the training split
         s = train[k]
-        yield "r3d-train", s.id, s.image, truth_map_from_labels(s), True
+        yield "r3d-train", s.id, s.image, truth_map_from_labels(s), True, s.mask
     cvc = CVCFP(DATA / "cvc-fp", split="train")
     cvc.ids = [i for i in cvc.ids if not i.startswith("image")][:10]  # the large scans are slow
     for s in cvc:
         if style_family(s.id) not in VALIDATION_FAMILIES:
-            yield "cvc-train", s.id, s.image, s.map, True
+            yield "cvc-train", s.id, s.image, s.map, True, s.mask
 
 
 def rule_pick(row: dict, order: tuple, isolated_weight: float, lumped_weight: float, margin: float) -> str:
@@ -79,6 +86,45 @@ def rules_table(rows: list, names: list) -> str:
     return "\n".join(lines)
 
 
+def pixel_rules_table(rows: list, names: list, protocol: str) -> str:
+    """Per tuning set, the mean of wall and opening IoU (pooled over the set's plans), in %, for each
+    segmenter alone and for each rule deciding whose pixels ``segment`` returns."""
+    sets = sorted({r["set"] for r in rows})
+    rules = {n: (lambda r, n=n: n) for n in names}
+    for order in (tuple(names), tuple(reversed(names))):
+        for m in (0.0, 0.1, 0.25, 0.5, 1.0):
+            rules[f"{'>'.join(order)} w0.5 l1.0 m{m}"] = lambda r, o=order, m=m: rule_pick(r[protocol], o, 0.5, 1.0, m)
+    lines = [f"| rule ({protocol}) | " + " | ".join(sets) + " | mean |", "|---" * (len(sets) + 2) + "|"]
+    for label, rule in rules.items():
+        vals = []
+        for s in sets:
+            cm = sum(np.asarray(r[protocol][rule(r)]["confusion"]) for r in rows if r["set"] == s)
+            iou = scores(cm)["iou"]
+            vals.append(50 * (iou[1] + iou[2]))
+        lines.append(f"| {label} | " + " | ".join(f"{v:.1f}" for v in vals) + f" | {sum(vals) / len(vals):.1f} |")
+    return "\n".join(lines)
+
+
+def pixel_rows(names: list) -> list:
+    """Per tuning plan, at the 512 protocol and at native size: each segmenter's pixel confusion
+    against the truth, and the features of the map it gives that same image (what auto chooses by)."""
+    segs = {n: create_segmenter(n) for n in names}
+    rows = []
+    for kind, pid, image, _, _, mask in tuning_plans():
+        truth = to_paper_classes(mask)
+        small = cv2.resize(image, (512, 512), interpolation=cv2.INTER_AREA)
+        row = {"set": kind, "plan": pid}
+        for protocol, img, tru in (("512", small, cv2.resize(truth, (512, 512), interpolation=cv2.INTER_NEAREST)),
+                                   ("native", image, truth)):
+            row[protocol] = {n: {"confusion": confusion(to_paper_classes(seg.segment(img)), tru).tolist(),
+                                 "features": map_features(build_map(seg.map_classes(img)))} for n, seg in segs.items()}
+        rows.append(row)
+        print(json.dumps({"plan": pid, **{p: {n: [round(float(v), 3) for v in scores(np.asarray(row[p][n]["confusion"]))["iou"][1:]]
+                                              for n in names}
+                                          for p in ("512", "native")}}), flush=True)
+    return rows
+
+
 def write_rules(rows: list, names: list) -> None:
     text = ("# Which map auto keeps: candidate rules on the tuning rows\n\n"
             "Rows: `benchmarks/results/chooser.json` (tuning sets only). A rule `a>b wW lL mM` is "
@@ -89,19 +135,42 @@ def write_rules(rows: list, names: list) -> None:
     print(text)
 
 
+def write_pixel_rules(args, names: list) -> None:
+    out = RESULTS / "chooser_pixels.json"
+    if args.rules_only:
+        rows = json.loads(out.read_text())
+    else:
+        rows = pixel_rows(names)
+        out.write_text(json.dumps(rows) + "\n")
+    text = ("# Whose pixels auto's `segment` returns: candidate rules on the tuning rows\n\n"
+            "Rows: `benchmarks/results/chooser_pixels.json` (`python benchmarks/chooser.py --pixels`; the tuning "
+            "plans of `chooser.md`). A rule `a>b wW lL mM` keeps the pixels of the candidate "
+            "`AutoSegmenter(candidates=(a, b), isolated_weight=W, lumped_weight=L, margin=M)` would keep for the "
+            "map of the same image. Cells: the mean of wall and opening IoU, pooled over the set's plans, %. "
+            "Tuned on all of these; nothing here is held out.\n\n"
+            + pixel_rules_table(rows, names, "512") + "\n\n" + pixel_rules_table(rows, names, "native") + "\n")
+    (RESULTS / "chooser_pixels.md").write_text(text)
+    print(text)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--segmenters", default="unet,classical")
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "chooser.json"))
     ap.add_argument("--rules-only", action="store_true", help="score the rules on the rows in --out")
+    ap.add_argument("--pixels", action="store_true",
+                    help="whose pixels segment() returns: rows to chooser_pixels.json, rules to chooser_pixels.md")
     args = ap.parse_args()
+    if args.pixels:
+        write_pixel_rules(args, args.segmenters.split(","))
+        return
     if args.rules_only:
         write_rules(json.loads(Path(args.out).read_text()), args.segmenters.split(","))
         return
     names = args.segmenters.split(",")
     pipes = {n: Pipeline.from_config(segmenter=n, ocr="none") for n in names}
     rows = []
-    for kind, pid, image, truth, rooms_only in tuning_plans():
+    for kind, pid, image, truth, rooms_only, _ in tuning_plans():
         row = {"set": kind, "plan": pid}
         for name, pipe in pipes.items():
             result = pipe.run(image)

@@ -183,6 +183,22 @@ def test_flips_average_the_mirrored_plans_predictions(tmp_path):
         create_segmenter("cefrn", weights=str(tmp_path), flips=3).segment(plan)
 
 
+def test_flips_default_to_the_weights_own(tmp_path):
+    """Weights whose config.json names ``flips`` run that many mirrored copies unless told otherwise;
+    a value there that is not a choice is a weights error, not a KeyError."""
+    model = create_model("cefrn", base=4, depth=3).eval()
+    plan = np.random.default_rng(3).integers(0, 255, (48, 64, 3), dtype=np.uint8)
+    wio.save(model, tmp_path / "two", name="cefrn", extra={"flips": 2})
+    default = create_segmenter("cefrn", weights=str(tmp_path / "two"), runtime="torch")
+    explicit = create_segmenter("cefrn", weights=str(tmp_path / "two"), runtime="torch", flips=2)
+    np.testing.assert_allclose(default.predict_probs(plan), explicit.predict_probs(plan), atol=1e-6)
+    one = create_segmenter("cefrn", weights=str(tmp_path / "two"), runtime="torch", flips=1)
+    assert not np.allclose(default.predict_probs(plan), one.predict_probs(plan), atol=1e-3)
+    wio.save(model, tmp_path / "bad", name="cefrn", extra={"flips": 3})
+    with pytest.raises(WeightsError, match="'flips' as 3"):
+        create_segmenter("cefrn", weights=str(tmp_path / "bad"), runtime="torch").segment(plan)
+
+
 def test_door_focused_crops_hold_a_door():
     from floortopo.segment.neural.train import _crop_corner
 
@@ -398,9 +414,8 @@ def test_turned_crops_keep_the_mask_on_the_drawing():
             assert lum[mask == 1].mean() < lum[mask == 0].mean() - 60
 
 
-def test_maps_are_built_on_the_map_bias_decision_from_the_same_network_run(tmp_path, monkeypatch):
-    """``segment`` decides with ``class_bias``, ``map_classes`` with ``map_bias``; auto asks for both
-    of one plan and the network runs once."""
+def test_maps_are_built_on_the_map_bias_decision(tmp_path, monkeypatch):
+    """``segment`` decides with ``class_bias``, ``map_classes`` with ``map_bias``."""
     from floortopo.segment.neural.segmenter import log_probs
 
     wio.save(create_model("cefrn", base=4, depth=3).eval(), tmp_path, name="cefrn",
@@ -410,14 +425,8 @@ def test_maps_are_built_on_the_map_bias_decision_from_the_same_network_run(tmp_p
     probs = np.zeros((3, 48, 64), np.float32)
     probs[:, :, :32] = np.array([0.5, 0.3, 0.2])[:, None, None]  # background; wall with the bias
     probs[:, :, 32:] = np.array([0.08, 0.02, 0.9])[:, None, None]  # door either way
-    runs = []
-    monkeypatch.setattr(type(seg), "_predict_all", lambda self, rgbs, batch: runs.append(1) or [probs])
+    monkeypatch.setattr(type(seg), "_predict_all", lambda self, rgbs, batch: [probs])
     wall_favoured = (log_probs(probs) + np.array([0, 3.0, 0], np.float32)[:, None, None]).argmax(0)
     np.testing.assert_array_equal(seg.map_classes(plan), wall_favoured)
     assert (wall_favoured[:, :32] == 1).all() and (wall_favoured[:, 32:] == 2).all()
     np.testing.assert_array_equal(seg.segment(plan), probs.argmax(0))
-    assert len(runs) == 1  # segment took up the map decision's probabilities
-    seg.segment(plan)
-    seg.map_classes(plan)
-    seg.map_classes(plan)
-    assert len(runs) == 4  # taken up once; any other call runs the network, as it costs

@@ -325,15 +325,33 @@ def test_auto_keeps_the_map_that_holds_together():
     plan = generate_plan("hospital", seed=4700, index=0)
     blind, oracle = fixed_segmenter("blind", np.zeros_like(plan.mask)), fixed_segmenter("oracle", plan.mask)
     for order in ((blind, oracle), (oracle, blind)):
-        auto = AutoSegmenter(candidates=order)
-        assert np.array_equal(auto.segment(plan.image), plan.mask) and auto.last_choice == "oracle"
-    auto = AutoSegmenter(candidates=(oracle, fixed_segmenter("twin", plan.mask)))
-    auto.segment(plan.image)
+        auto = AutoSegmenter(candidates=order, pixels=None)
+        assert np.array_equal(auto.map_classes(plan.image), plan.mask) and auto.last_choice == "oracle"
+        assert np.array_equal(auto.segment(plan.image), plan.mask)  # pixels=None: the kept map's pixels
+    auto = AutoSegmenter(candidates=(oracle, fixed_segmenter("twin", plan.mask)), pixels=None)
+    auto.map_classes(plan.image)
     assert auto.last_choice == "oracle"
     with pytest.raises(ConfigError, match="candidates"):
-        AutoSegmenter(candidates=("auto",)).segment(plan.image)
+        AutoSegmenter(candidates=("auto",), pixels=None).map_classes(plan.image)
     with pytest.raises(ConfigError, match="margin"):
-        AutoSegmenter(candidates=(oracle,), margin=-1).segment(plan.image)
+        AutoSegmenter(candidates=(oracle,), margin=-1, pixels=None).map_classes(plan.image)
+
+
+def test_auto_returns_the_pixels_candidates_pixels_whichever_map_it_keeps():
+    """``segment`` gives the ``pixels`` candidate's class map even where another candidate's map is
+    kept (the network's pixels beat classical's on every tuning set); a name that is not a candidate
+    is an error that lists them."""
+    from floortopo.segment.auto import AutoSegmenter
+    from floortopo.synth import generate_plan
+
+    plan = generate_plan("hospital", seed=4700, index=0)
+    blind, oracle = fixed_segmenter("blind", np.zeros_like(plan.mask)), fixed_segmenter("oracle", plan.mask)
+    auto = AutoSegmenter(candidates=(oracle, blind), pixels="blind")
+    assert np.array_equal(auto.map_classes(plan.image), plan.mask) and auto.last_choice == "oracle"
+    assert not auto.segment(plan.image).any() and auto.last_choice == "blind"
+    assert AutoSegmenter().pixels == "unet"
+    with pytest.raises(ConfigError, match=r"pixels.*\['oracle', 'blind'\].*'unet'"):
+        AutoSegmenter(candidates=(oracle, blind)).segment(plan.image)
 
 
 def test_auto_counts_spaces_no_door_reaches_against_a_map():
@@ -349,14 +367,14 @@ def test_auto_counts_spaces_no_door_reaches_against_a_map():
     spaces = lambda m: len(m.nodes_of("room")) + len(m.nodes_of("corridor"))  # noqa: E731
     assert spaces(build_map(pocketed_mask).map) == spaces(build_map(plan.mask).map) + 6
     pocketed, oracle = fixed_segmenter("pocketed", pocketed_mask), fixed_segmenter("oracle", plan.mask)
-    auto = AutoSegmenter(candidates=(pocketed, oracle))
-    auto.segment(plan.image)
+    auto = AutoSegmenter(candidates=(pocketed, oracle), pixels=None)
+    auto.map_classes(plan.image)
     assert auto.last_choice == "oracle"
-    unweighted = AutoSegmenter(candidates=(pocketed, oracle), isolated_weight=0)
-    unweighted.segment(plan.image)
+    unweighted = AutoSegmenter(candidates=(pocketed, oracle), isolated_weight=0, pixels=None)
+    unweighted.map_classes(plan.image)
     assert unweighted.last_choice == "pocketed"  # the same joined spaces: the earlier one is kept
     with pytest.raises(ConfigError, match="isolated_weight"):
-        AutoSegmenter(candidates=(oracle,), isolated_weight=-1).segment(plan.image)
+        AutoSegmenter(candidates=(oracle,), isolated_weight=-1, pixels=None).map_classes(plan.image)
 
 
 def test_auto_counts_rooms_lumped_into_one_space_against_a_map():
@@ -378,14 +396,14 @@ def test_auto_counts_rooms_lumped_into_one_space_against_a_map():
     assert pocketed["joined"] > lumped["joined"] > pocketed["joined"] - 0.5 * (pocketed["spaces"] - pocketed["joined"])
     assert lumped["largest"] > 3 * pocketed["largest"]
     order = (fixed_segmenter("lumped", lumped_mask), fixed_segmenter("pocketed", pocketed_mask))
-    auto = AutoSegmenter(candidates=order)
-    auto.segment(plan.image)
+    auto = AutoSegmenter(candidates=order, pixels=None)
+    auto.map_classes(plan.image)
     assert auto.last_choice == "pocketed"
-    by_counts = AutoSegmenter(candidates=order, lumped_weight=0)
-    by_counts.segment(plan.image)
+    by_counts = AutoSegmenter(candidates=order, lumped_weight=0, pixels=None)
+    by_counts.map_classes(plan.image)
     assert by_counts.last_choice == "lumped"
     with pytest.raises(ConfigError, match="lumped_weight"):
-        AutoSegmenter(candidates=order, lumped_weight=-1).segment(plan.image)
+        AutoSegmenter(candidates=order, lumped_weight=-1, pixels=None).map_classes(plan.image)
 
 
 def test_classical_reads_hairline_walls_beside_heavier_strokes():

@@ -8,6 +8,11 @@ largest space holds — a segmenter that misreads a drawing style leaves rooms m
 rooms). Within ``margin`` of the best, the earlier candidate wins. The rule was chosen on tuning
 plans only (``benchmarks/chooser.py``): classical first (it is exact on the drawings it knows),
 the isolation weight 0.5, the lumping weight 1, a margin of 0.1.
+
+Pixels (``segment``) are another matter: on every tuning set the network's pixels beat classical's,
+at the 512 protocol and at native size, even on plans where classical's map is the better one (a
+map needs the walls closed, a pixel score rewards their exact extent; ``chooser_pixels.md``). So
+``segment`` returns the network's pixels, and only maps are chosen.
 """
 
 from __future__ import annotations
@@ -30,19 +35,22 @@ class AutoSegmenter(Segmenter):
     lumped_weight : float
         How much a map's score loses, as a share of itself, per share of the enclosed space that its
         largest space holds.
+    pixels : str or None
+        The name of the candidate whose pixels :meth:`segment` returns; None: the one whose map is kept.
     """
 
     name = "auto"
-    description = "Runs classical and unet and keeps the map that holds together best."
+    description = "Runs classical and unet and keeps the map that holds together best; pixels are unet's."
 
     def __init__(self, *, candidates: tuple = ("classical", "unet"), margin: float = 0.1, isolated_weight: float = 0.5,
-                 lumped_weight: float = 1.0):
+                 lumped_weight: float = 1.0, pixels: str | None = "unet"):
         self.candidates = candidates
         self.margin = margin
         self.isolated_weight = isolated_weight
         self.lumped_weight = lumped_weight
+        self.pixels = pixels
         self._segmenters = None
-        self.last_choice = None  # the name the last plan was segmented by
+        self.last_choice = None  # the name of the candidate the last plan's pixels or map came from
 
     def _built(self) -> list:
         from . import create_segmenter
@@ -57,11 +65,20 @@ class AutoSegmenter(Segmenter):
                 raise ConfigError(f"The '{key}' parameter of AutoSegmenter must be a number >= 0. Got {value!r} instead.")
         if self._segmenters is None:
             self._segmenters = [(c, create_segmenter(c)) if isinstance(c, str) else (c.name, c) for c in self.candidates]
+        names = [name for name, _ in self._segmenters]
+        if self.pixels is not None and self.pixels not in names:
+            raise ConfigError(f"The 'pixels' parameter of AutoSegmenter must be None or one of the candidates' names "
+                              f"{names}. Got {self.pixels!r} instead.")
         return self._segmenters
 
     def _segment(self, rgb: np.ndarray) -> np.ndarray:
-        """The kept candidate's own segmentation (as its ``segment`` gives it)."""
-        return self._built()[self._choose(rgb)[0]][1].segment(rgb)
+        """The ``pixels`` candidate's own segmentation, or (``pixels=None``) the kept map's candidate's."""
+        built = self._built()
+        if self.pixels is None:
+            return built[self._choose(rgb)[0]][1].segment(rgb)
+        k = [name for name, _ in built].index(self.pixels)
+        self.last_choice = self.pixels
+        return built[k][1].segment(rgb)
 
     def _map_segment(self, rgb: np.ndarray) -> np.ndarray:
         return self._choose(rgb)[1]

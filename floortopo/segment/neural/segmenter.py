@@ -28,21 +28,22 @@ class NeuralSegmenter(Segmenter):
         Plans are cut into ``tile``-px tiles overlapping by ``overlap`` px (their probabilities are
         averaged), which also bounds the position attention's memory. ``tile`` defaults to the
         weights' own (``tile`` in config.json: larger tiles waste less on overlaps), else 512.
-    flips : {1, 2, 4}
+    flips : {1, 2, 4}, optional
         Test-time augmentation: each tile also runs mirrored left-right (2) and upside down (4), and
-        the probabilities are averaged; costs that many times the time.
+        the probabilities are averaged; costs that many times the time. Defaults to the weights' own
+        (``flips`` in config.json), else 1.
     """
 
     model_name = ""
 
     def __init__(self, *, weights=None, runtime: str = "auto", tile: int | None = None, overlap: int = 64,
-                 flips: int = 1):
+                 flips: int | None = None):
         self.weights = weights
         self.runtime = runtime
         self.tile = tile
         self.overlap = overlap
         self.flips = flips
-        self._model = self._config = self._session = self._last = None
+        self._model = self._config = self._session = None
 
     def _load(self):
         if self._model is None:
@@ -84,39 +85,30 @@ class NeuralSegmenter(Segmenter):
             side = config.get("max_side")  # the working resolution the network was trained at
             small = [_within(rgb, side) if side else rgb for rgb in rgbs]
         out = []
-        for rgb, probs in zip(rgbs, self._probs_of(small, batch, keep=for_map)):
+        for rgb, probs in zip(rgbs, self._predict_all(small, batch)):
             h, w = rgb.shape[:2]
             if probs.shape[1:] != (h, w):
                 probs = np.stack([cv2.resize(p, (w, h), interpolation=cv2.INTER_LINEAR) for p in probs])
             out.append(self._decide(probs, "map_bias" if for_map else "class_bias"))
         return out
 
-    def _probs_of(self, rgbs: list, batch: int, *, keep: bool = False) -> list[np.ndarray]:
-        """:meth:`_predict_all`. Auto decides a plan's pixels for its map and then the kept
-        candidate's again for ``segment``, from one run of the network: the map decision (``keep``)
-        leaves its probabilities, and the next ``segment`` of that same plan takes them up, once.
-        Any other call runs the network (so repeated calls are timed as they cost)."""
-        import hashlib
-
-        last, self._last = self._last, None
-        if len(rgbs) != 1:
-            return self._predict_all(rgbs, batch)
-        key = (rgbs[0].shape, hashlib.blake2b(rgbs[0].tobytes(), digest_size=16).digest())
-        if not keep and last is not None and last[0] == key:
-            return last[1]
-        probs = self._predict_all(rgbs, batch)
-        if keep:
-            self._last = (key, probs)
-        return probs
-
     def _check(self) -> None:
         if self.runtime not in RUNTIMES:
             raise ConfigError(f"The 'runtime' parameter of {type(self).__name__} must be one of {list(RUNTIMES)}. "
                               f"Got {self.runtime!r} instead.")
         check_positive(type(self).__name__, tile=self.tile)
-        if self.flips not in FLIPS:
+        if self.flips is not None and self.flips not in FLIPS:
             raise ConfigError(f"The 'flips' parameter of {type(self).__name__} must be one of {sorted(FLIPS)}. "
                               f"Got {self.flips!r} instead.")
+
+    def _flips(self) -> int:
+        """``flips``, else the weights' own, else 1."""
+        if self.flips is not None:
+            return self.flips
+        flips = self._load()[1].get("flips", 1)
+        if flips not in FLIPS:
+            raise WeightsError(f"the weights' config.json gives 'flips' as {flips!r}; expected one of {sorted(FLIPS)}")
+        return flips
 
     def _decide(self, probs: np.ndarray, bias_key: str = "class_bias") -> np.ndarray:
         """Class map: the most probable class after the weights' biases (none: 0): ``class_bias``,
@@ -176,8 +168,9 @@ class NeuralSegmenter(Segmenter):
         """Class probabilities for a (N, 3, H, W) batch, averaged over the mirrored copies ``flips`` asks for
         (the networks output log-probabilities)."""
         run = self._onnx if self.runtime in ("auto", "onnx") else self._torch
+        flips = self._flips()
         return sum(np.flip(np.exp(run(np.ascontiguousarray(np.flip(batch, axes)))), axes)
-                   for axes in FLIPS[self.flips]) / self.flips
+                   for axes in FLIPS[flips]) / flips
 
     def _torch(self, batch: np.ndarray) -> np.ndarray:
         import torch
