@@ -184,8 +184,8 @@ def test_flips_average_the_mirrored_plans_predictions(tmp_path):
 
 
 def test_flips_default_to_the_weights_own(tmp_path):
-    """Weights whose config.json names ``flips`` run that many mirrored copies unless told otherwise;
-    a value there that is not a choice is a weights error, not a KeyError."""
+    """Weights whose config.json names ``flips`` run that many mirrored copies unless told otherwise,
+    and ``map_flips`` as many for maps; a value there that is not a choice is a weights error."""
     model = create_model("cefrn", base=4, depth=3).eval()
     plan = np.random.default_rng(3).integers(0, 255, (48, 64, 3), dtype=np.uint8)
     wio.save(model, tmp_path / "two", name="cefrn", extra={"flips": 2})
@@ -194,6 +194,10 @@ def test_flips_default_to_the_weights_own(tmp_path):
     np.testing.assert_allclose(default.predict_probs(plan), explicit.predict_probs(plan), atol=1e-6)
     one = create_segmenter("cefrn", weights=str(tmp_path / "two"), runtime="torch", flips=1)
     assert not np.allclose(default.predict_probs(plan), one.predict_probs(plan), atol=1e-3)
+    wio.save(model, tmp_path / "maps-plain", name="cefrn", extra={"flips": 2, "map_flips": 1})
+    maps_plain = create_segmenter("cefrn", weights=str(tmp_path / "maps-plain"), runtime="torch")
+    np.testing.assert_array_equal(maps_plain.map_classes(plan), one.map_classes(plan))  # maps: map_flips
+    np.testing.assert_array_equal(maps_plain.segment(plan), explicit.segment(plan))  # pixels: flips
     wio.save(model, tmp_path / "bad", name="cefrn", extra={"flips": 3})
     with pytest.raises(WeightsError, match="'flips' as 3"):
         create_segmenter("cefrn", weights=str(tmp_path / "bad"), runtime="torch").segment(plan)
@@ -307,7 +311,7 @@ def test_calibrated_bias_undoes_a_door_prior(tmp_path, monkeypatch):
     masks = [rng.integers(0, 3, (20, 30)).astype(np.uint8) for _ in range(3)]
     images = [np.full((20, 30, 3), 255, np.uint8) for _ in masks]
 
-    def door_loving(self, rgbs, batch):  # right class + 3, but door + 4 everywhere: all argmaxes say door
+    def door_loving(self, rgbs, batch, flips):  # right class + 3, but door + 4 everywhere: all argmaxes say door
         logits = [3.0 * np.eye(3)[m].transpose(2, 0, 1) + np.array([0, 0, 4.0])[:, None, None] for m in masks]
         return [np.exp(z) / np.exp(z).sum(0) for z in logits]
 
@@ -390,7 +394,7 @@ def test_segmenter_works_at_its_max_side_and_answers_at_full_size(tmp_path):
     seg = create_segmenter("unet", weights=str(tmp_path), runtime="torch")
     seen = []
     real = seg._predict_all
-    seg._predict_all = lambda rgbs, batch: seen.extend(r.shape for r in rgbs) or real(rgbs, batch)
+    seg._predict_all = lambda rgbs, batch, flips: seen.extend(r.shape for r in rgbs) or real(rgbs, batch, flips=flips)
     out = seg.segment(np.full((100, 200, 3), 255, np.uint8))
     assert out.shape == (100, 200) and seen == [(32, 64, 3)]
 
@@ -425,7 +429,7 @@ def test_maps_are_built_on_the_map_bias_decision(tmp_path, monkeypatch):
     probs = np.zeros((3, 48, 64), np.float32)
     probs[:, :, :32] = np.array([0.5, 0.3, 0.2])[:, None, None]  # background; wall with the bias
     probs[:, :, 32:] = np.array([0.08, 0.02, 0.9])[:, None, None]  # door either way
-    monkeypatch.setattr(type(seg), "_predict_all", lambda self, rgbs, batch: [probs])
+    monkeypatch.setattr(type(seg), "_predict_all", lambda self, rgbs, batch, flips: [probs])
     wall_favoured = (log_probs(probs) + np.array([0, 3.0, 0], np.float32)[:, None, None]).argmax(0)
     np.testing.assert_array_equal(seg.map_classes(plan), wall_favoured)
     assert (wall_favoured[:, :32] == 1).all() and (wall_favoured[:, 32:] == 2).all()

@@ -31,7 +31,7 @@ class NeuralSegmenter(Segmenter):
     flips : {1, 2, 4}, optional
         Test-time augmentation: each tile also runs mirrored left-right (2) and upside down (4), and
         the probabilities are averaged; costs that many times the time. Defaults to the weights' own
-        (``flips`` in config.json), else 1.
+        (``flips`` in config.json, and for maps ``map_flips`` where they have one), else 1.
     """
 
     model_name = ""
@@ -85,7 +85,7 @@ class NeuralSegmenter(Segmenter):
             side = config.get("max_side")  # the working resolution the network was trained at
             small = [_within(rgb, side) if side else rgb for rgb in rgbs]
         out = []
-        for rgb, probs in zip(rgbs, self._predict_all(small, batch)):
+        for rgb, probs in zip(rgbs, self._predict_all(small, batch, flips=self._flips(for_map))):
             h, w = rgb.shape[:2]
             if probs.shape[1:] != (h, w):
                 probs = np.stack([cv2.resize(p, (w, h), interpolation=cv2.INTER_LINEAR) for p in probs])
@@ -101,13 +101,15 @@ class NeuralSegmenter(Segmenter):
             raise ConfigError(f"The 'flips' parameter of {type(self).__name__} must be one of {sorted(FLIPS)}. "
                               f"Got {self.flips!r} instead.")
 
-    def _flips(self) -> int:
-        """``flips``, else the weights' own, else 1."""
+    def _flips(self, for_map: bool = False) -> int:
+        """``flips``, else the weights' own (for maps their ``map_flips`` where given), else 1."""
         if self.flips is not None:
             return self.flips
-        flips = self._load()[1].get("flips", 1)
+        config = self._load()[1]
+        key = "map_flips" if for_map and "map_flips" in config else "flips"
+        flips = config.get(key, 1)
         if flips not in FLIPS:
-            raise WeightsError(f"the weights' config.json gives 'flips' as {flips!r}; expected one of {sorted(FLIPS)}")
+            raise WeightsError(f"the weights' config.json gives {key!r} as {flips!r}; expected one of {sorted(FLIPS)}")
         return flips
 
     def _decide(self, probs: np.ndarray, bias_key: str = "class_bias") -> np.ndarray:
@@ -137,9 +139,9 @@ class NeuralSegmenter(Segmenter):
         from ...imageio import level_paper
 
         self._check()
-        return self._predict_all([level_paper(rgb)], batch=1)[0]
+        return self._predict_all([level_paper(rgb)], batch=1, flips=self._flips())[0]
 
-    def _predict_all(self, rgbs: list, batch: int) -> list[np.ndarray]:
+    def _predict_all(self, rgbs: list, batch: int, *, flips: int) -> list[np.ndarray]:
         """Probabilities for each plan; tiles of one padded shape are stacked ``batch`` at a time."""
         t = self._tile_size()
         groups: dict[tuple, list] = {}
@@ -156,7 +158,7 @@ class NeuralSegmenter(Segmenter):
                 x = np.full((len(chunk), H, W, 3), 255, np.uint8)  # white paper around the tile
                 for j, (k, y0, x0, ch, cw) in enumerate(chunk):
                     x[j, :ch, :cw] = rgbs[k][y0:y0 + ch, x0:x0 + cw]
-                probs = self._probs((x.astype(np.float32) / 255.0).transpose(0, 3, 1, 2))
+                probs = self._probs((x.astype(np.float32) / 255.0).transpose(0, 3, 1, 2), flips)
                 for j, (k, y0, x0, ch, cw) in enumerate(chunk):
                     if acc[k] is None:
                         acc[k] = np.zeros((probs.shape[1], *rgbs[k].shape[:2]), np.float32)
@@ -164,11 +166,10 @@ class NeuralSegmenter(Segmenter):
                     weight[k][y0:y0 + ch, x0:x0 + cw] += 1
         return [a / wt for a, wt in zip(acc, weight)]
 
-    def _probs(self, batch: np.ndarray) -> np.ndarray:
+    def _probs(self, batch: np.ndarray, flips: int) -> np.ndarray:
         """Class probabilities for a (N, 3, H, W) batch, averaged over the mirrored copies ``flips`` asks for
         (the networks output log-probabilities)."""
         run = self._onnx if self.runtime in ("auto", "onnx") else self._torch
-        flips = self._flips()
         return sum(np.flip(np.exp(run(np.ascontiguousarray(np.flip(batch, axes)))), axes)
                    for axes in FLIPS[flips]) / flips
 

@@ -446,7 +446,7 @@ def calibrate_bias(folder, data: str, *, grid=np.arange(-4.0, 4.01, 0.25)) -> li
     seg = create_segmenter(wio.read_config(folder)["model"], weights=str(folder))
     _, config = seg._load()  # the one load: validates the folder, gives its config
     images, masks = validation_slice(data)
-    logp = [log_probs(p) for p in seg._predict_all(images, batch=4)]  # images are levelled already
+    logp = [log_probs(p) for p in seg._predict_all(images, batch=4, flips=seg._flips())]  # images are levelled already
     # pixels whose background wins by more than any bias can change are counted once, as background
     margin = float(grid.max() - grid.min())
     flat = np.concatenate([lp.reshape(3, -1) for lp in logp], 1)
