@@ -585,6 +585,31 @@ def test_a_wide_unnamed_space_cut_off_a_corridor_joins_it_when_it_leads_outside(
     assert set(np.unique(labels)) == ({0, 1} if entrance else {0, 1, 2})
 
 
+@pytest.mark.parametrize("recess", [1.0, 0.0])
+def test_a_closet_along_a_corridor_behind_a_front_as_wide_as_it_stays_a_room(recess):
+    """A 34-px corridor (label 1) with a 100 x 16 px closet off it (label 2) whose front is one
+    door as wide as the closet (bifold doors): walls go on from both ends of that door, as at a
+    corridor's end cut off, but the closet reaches back less than its door is wide; a 34-px stub
+    reaching 96 px back through a door as wide as it is the corridor's end. ``recess=0`` turns the
+    closet rule off."""
+    from floortopo.graph.corridors import merge_corridor_pieces
+    from floortopo.graph.doors import DoorRegion
+    from floortopo.graph.rooms import describe_region
+
+    labels = np.zeros((260, 600), np.int32)
+    labels[200:234, 10:590] = 1
+    labels[180:196, 200:300] = 2
+    labels[100:196, 450:484] = 3
+    front = DoorRegion((250.0, 198.0), 100.0, (1, 2), "door", None, (196, 200, np.ones((4, 100), bool)))
+    cut = DoorRegion((467.0, 198.0), 34.0, (1, 3), "door", None, (196, 450, np.ones((4, 34), bool)))
+    doors = [front, cut]
+    regions = [describe_region(labels, k) for k in (1, 2, 3)]
+    names = {k: (None, None, None) for k in (1, 2, 3)}
+    merge_corridor_pieces(labels, regions, doors, names, {1}, recess=recess)
+    assert 3 not in labels and cut not in doors  # the corridor's end joins it either way
+    assert (2 in labels) is (recess > 0) and (front in doors) is (recess > 0)
+
+
 def test_fill_small_holes_matches_skimage_remove_small_holes_on_random_masks():
     from skimage.morphology import remove_small_holes
 

@@ -86,14 +86,31 @@ def _continues_through(labels: np.ndarray, door, label: int) -> bool:
     return int(np.ptp(xs if along_x else ys)) + 1 <= 1.5 * door.width
 
 
+def _is_closet_behind(region, door, *, recess: float, rectangular: float) -> bool:
+    """Whether ``region`` is a rectangle reaching back from ``door`` (across the door's axis) less
+    than ``recess`` times the door's width."""
+    _, _, crop = door.pixels
+    _, _, w, h = region.bbox
+    depth = h if crop.shape[1] >= crop.shape[0] else w
+    return depth < recess * door.width and region.area >= rectangular * w * h
+
+
 def merge_corridor_pieces(labels: np.ndarray, regions: list, doors: list, names: dict, corridors: set, *,
-                          ratio: float = 0.75, shapes: dict | None = None) -> None:
+                          ratio: float = 0.75, shapes: dict | None = None, recess: float = 1.0,
+                          rectangular: float = 0.85) -> None:
     """Undo false doors across a corridor: join two corridors, or a corridor and an unnamed
     neighbour at most 1.6 times as wide (any width where the neighbour has an entrance to the
     outside: an entrance hall), when the "door" between them is nearly as wide as the narrower (a
     junction or a corridor's end cut off by a gap the segmenter bridged) and the walls on one side
     at least go on from both ends of it. Updates all arguments in place; ``shapes`` (label ->
     :func:`region_shape`, measured on the region's box as here) saves measuring them again.
+
+    A neighbour that fills at least ``rectangular`` of its box and reaches back from the door less
+    than ``recess`` times the door's width is a closet behind its front (bifold or sliding doors
+    along its long side), not a corridor's end, and stays a room. R3D train, unet maps: rooms
+    79.1 -> 80.7 %, doors 76.1 -> 77.8 %, room FP 8.1 % both (truth masks 91.7 -> 93.2 %); CVC-FP's
+    training families rooms 71.2 -> 71.7 %, FP 48.2 -> 52.4 % (slivers beside door blobs; 58.1 %
+    without the box rule; CVC-FP's truth leaves closets out); synthetic seed 5000 rooms 95.8 -> 96.0 %.
     """
     from .rooms import describe_region
 
@@ -124,6 +141,8 @@ def merge_corridor_pieces(labels: np.ndarray, regions: list, doors: list, names:
                              or not (_continues_through(labels, d, other) or _continues_through(labels, d, keep))):
                 continue  # a real door is narrower than the room behind it, and rooms are wider than corridors
             if both and d.width < ratio * min(shape(other).width, shape(keep).width):
+                continue
+            if not both and _is_closet_behind(by_label[other], d, recess=recess, rectangular=rectangular):
                 continue
             y0, x0, crop = d.pixels
             view = labels[y0:y0 + crop.shape[0], x0:x0 + crop.shape[1]]
