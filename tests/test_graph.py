@@ -610,6 +610,25 @@ def test_a_closet_along_a_corridor_behind_a_front_as_wide_as_it_stays_a_room(rec
     assert (2 in labels) is (recess > 0) and (front in doors) is (recess > 0)
 
 
+def test_a_doorways_pocket_with_a_door_on_each_face_joins_the_corridor():
+    """The same shallow rectangle off the corridor, but with a second door on its far face: the
+    pocket between the two faces of an outlined wall in a doorway, not a closet."""
+    from floortopo.graph.corridors import merge_corridor_pieces
+    from floortopo.graph.doors import DoorRegion
+    from floortopo.graph.rooms import describe_region
+
+    labels = np.zeros((260, 600), np.int32)
+    labels[200:234, 10:590] = 1
+    labels[180:196, 200:300] = 2
+    labels[60:176, 150:350] = 3
+    front = DoorRegion((250.0, 198.0), 100.0, (1, 2), "door", None, (196, 200, np.ones((4, 100), bool)))
+    back = DoorRegion((250.0, 178.0), 100.0, (2, 3), "door", None, (176, 200, np.ones((4, 100), bool)))
+    doors = [front, back]
+    regions = [describe_region(labels, k) for k in (1, 2, 3)]
+    merge_corridor_pieces(labels, regions, doors, {k: (None, None, None) for k in (1, 2, 3)}, {1})
+    assert 2 not in labels and front not in doors and back.rooms == (1, 3)
+
+
 def test_fill_small_holes_matches_skimage_remove_small_holes_on_random_masks():
     from skimage.morphology import remove_small_holes
 

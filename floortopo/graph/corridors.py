@@ -105,12 +105,12 @@ def merge_corridor_pieces(labels: np.ndarray, regions: list, doors: list, names:
     at least go on from both ends of it. Updates all arguments in place; ``shapes`` (label ->
     :func:`region_shape`, measured on the region's box as here) saves measuring them again.
 
-    A neighbour that fills at least ``rectangular`` of its box and reaches back from the door less
-    than ``recess`` times the door's width is a closet behind its front (bifold or sliding doors
-    along its long side), not a corridor's end, and stays a room. R3D train, unet maps: rooms
-    79.1 -> 80.7 %, doors 76.1 -> 77.8 %, room FP 8.1 % both (truth masks 91.7 -> 93.2 %); CVC-FP's
-    training families rooms 71.2 -> 71.7 %, FP 48.2 -> 52.4 % (slivers beside door blobs; 58.1 %
-    without the box rule; CVC-FP's truth leaves closets out); synthetic seed 5000 rooms 95.8 -> 96.0 %.
+    A neighbour with no other door, that fills at least ``rectangular`` of its box and reaches back
+    from the door less than ``recess`` times the door's width, is a closet behind its front (bifold
+    or sliding doors along its long side), not a corridor's end, and stays a room; a doorway's
+    pocket between an outlined wall's two faces has a door on each. Tuning sets against no rule: R3D train, unet maps, rooms 79.1 -> 80.5 %, doors 76.1 ->
+    77.6 %, room FP 8.1 % both; CVC-FP's training families rooms 71.2 -> 71.7 %, FP 48.2 -> 49.2 %;
+    synthetic seed 5000 unchanged; classical's maps of 8 outlined plans room FP 40.0 -> 41.5 %.
     """
     from .rooms import describe_region
 
@@ -142,7 +142,8 @@ def merge_corridor_pieces(labels: np.ndarray, regions: list, doors: list, names:
                 continue  # a real door is narrower than the room behind it, and rooms are wider than corridors
             if both and d.width < ratio * min(shape(other).width, shape(keep).width):
                 continue
-            if not both and _is_closet_behind(by_label[other], d, recess=recess, rectangular=rectangular):
+            if not both and sum(other in e.rooms for e in doors) == 1 and \
+                    _is_closet_behind(by_label[other], d, recess=recess, rectangular=rectangular):
                 continue
             y0, x0, crop = d.pixels
             view = labels[y0:y0 + crop.shape[0], x0:x0 + crop.shape[1]]
