@@ -119,9 +119,9 @@ def pixel_rows(names: list) -> list:
             row[protocol] = {n: {"confusion": confusion(to_paper_classes(seg.segment(img)), tru).tolist(),
                                  "features": map_features(build_map(seg.map_classes(img)))} for n, seg in segs.items()}
         rows.append(row)
-        print(json.dumps({"plan": pid, **{p: {n: [round(float(v), 3) for v in scores(np.asarray(row[p][n]["confusion"]))["iou"][1:]]
-                                              for n in names}
-                                          for p in ("512", "native")}}), flush=True)
+        ious = {p: {n: [round(float(v), 3) for v in scores(np.asarray(row[p][n]["confusion"]))["iou"][1:]]
+                    for n in names} for p in ("512", "native")}
+        print(json.dumps({"plan": pid, **ious}), flush=True)
     return rows
 
 

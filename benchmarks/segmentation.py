@@ -97,7 +97,8 @@ def main() -> None:
         if name == "classical":
             n_params, note = "0", ""
         elif name == "auto":
-            n_params, note = "1.96 + 0", "- `auto`: the shipped unet and classical, the map that holds together kept"
+            n_params, note = "1.96 + 0", ("- `auto`: its pixels are the shipped unet's (with its mirror pass); only its "
+                                          "maps are chosen between unet and classical")
         else:
             n_params = f"{sum(p.numel() for p in seg._load()[0].parameters()) / 1e6:.2f}"
             note = f"- `{name}` weights: {made_how(seg._load()[1])}"

@@ -108,9 +108,10 @@ def merge_corridor_pieces(labels: np.ndarray, regions: list, doors: list, names:
     A neighbour with no other door, that fills at least ``rectangular`` of its box and reaches back
     from the door less than ``recess`` times the door's width, is a closet behind its front (bifold
     or sliding doors along its long side), not a corridor's end, and stays a room; a doorway's
-    pocket between an outlined wall's two faces has a door on each. Tuning sets against no rule: R3D train, unet maps, rooms 79.1 -> 80.5 %, doors 76.1 ->
-    77.6 %, room FP 8.1 % both; CVC-FP's training families rooms 71.2 -> 71.7 %, FP 48.2 -> 49.2 %;
-    synthetic seed 5000 unchanged; classical's maps of 8 outlined plans room FP 40.0 -> 41.5 %.
+    pocket between an outlined wall's two faces has a door on each. Tuning sets against no rule:
+    R3D train, unet maps, rooms 79.1 -> 80.5 %, doors 76.1 -> 77.6 %, room FP 8.1 % both; CVC-FP's
+    training families rooms 71.2 -> 71.7 %, FP 48.2 -> 49.2 %; synthetic seed 5000 unchanged;
+    classical's maps of 8 outlined plans room FP 40.0 -> 41.5 %.
     """
     from .rooms import describe_region
 
