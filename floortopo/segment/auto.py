@@ -73,12 +73,10 @@ class AutoSegmenter(Segmenter):
 
     def _segment(self, rgb: np.ndarray) -> np.ndarray:
         """The ``pixels`` candidate's own segmentation, or (``pixels=None``) the kept map's candidate's."""
-        built = self._built()
         if self.pixels is None:
-            return built[self._choose(rgb)[0]][1].segment(rgb)
-        k = [name for name, _ in built].index(self.pixels)
+            return self._built()[self._choose(rgb)[0]][1].segment(rgb)
         self.last_choice = self.pixels
-        return built[k][1].segment(rgb)
+        return dict(self._built())[self.pixels].segment(rgb)
 
     def _map_segment(self, rgb: np.ndarray) -> np.ndarray:
         return self._choose(rgb)[1]
