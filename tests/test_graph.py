@@ -585,13 +585,11 @@ def test_a_wide_unnamed_space_cut_off_a_corridor_joins_it_when_it_leads_outside(
     assert set(np.unique(labels)) == ({0, 1} if entrance else {0, 1, 2})
 
 
-@pytest.mark.parametrize("recess", [1.0, 0.0])
-def test_a_closet_along_a_corridor_behind_a_front_as_wide_as_it_stays_a_room(recess):
-    """A 34-px corridor (label 1) with a 100 x 16 px closet off it (label 2) whose front is one
-    door as wide as the closet (bifold doors): walls go on from both ends of that door, as at a
-    corridor's end cut off, but the closet reaches back less than its door is wide; a 34-px stub
-    reaching 96 px back through a door as wide as it is the corridor's end. ``recess=0`` turns the
-    closet rule off."""
+def _merged_beside_a_closet(third: tuple, third_door: tuple, **options):
+    """A 34-px corridor (label 1) with a 100 x 16 px closet off it (label 2) behind a front door as
+    wide as the closet, and a third space (label 3, rows and columns ``third``) behind a door
+    ``third_door`` ((x, y) centre, width, rooms, top row, left column); merge_corridor_pieces run on
+    them. Returns (labels, the front door, the third door, the doors left)."""
     from floortopo.graph.corridors import merge_corridor_pieces
     from floortopo.graph.doors import DoorRegion
     from floortopo.graph.rooms import describe_region
@@ -599,33 +597,33 @@ def test_a_closet_along_a_corridor_behind_a_front_as_wide_as_it_stays_a_room(rec
     labels = np.zeros((260, 600), np.int32)
     labels[200:234, 10:590] = 1
     labels[180:196, 200:300] = 2
-    labels[100:196, 450:484] = 3
+    labels[third] = 3
     front = DoorRegion((250.0, 198.0), 100.0, (1, 2), "door", None, (196, 200, np.ones((4, 100), bool)))
-    cut = DoorRegion((467.0, 198.0), 34.0, (1, 3), "door", None, (196, 450, np.ones((4, 34), bool)))
-    doors = [front, cut]
+    centre, width, rooms, y0, x0 = third_door
+    other = DoorRegion(centre, width, rooms, "door", None, (y0, x0, np.ones((4, int(width)), bool)))
+    doors = [front, other]
     regions = [describe_region(labels, k) for k in (1, 2, 3)]
-    names = {k: (None, None, None) for k in (1, 2, 3)}
-    merge_corridor_pieces(labels, regions, doors, names, {1}, recess=recess)
+    merge_corridor_pieces(labels, regions, doors, {k: (None, None, None) for k in (1, 2, 3)}, {1}, **options)
+    return labels, front, other, doors
+
+
+@pytest.mark.parametrize("recess", [1.0, 0.0])
+def test_a_closet_along_a_corridor_behind_a_front_as_wide_as_it_stays_a_room(recess):
+    """The closet's front door is as wide as the closet (bifold doors): walls go on from both ends
+    of it, as at a corridor's end cut off, but the closet reaches back less than its door is wide;
+    a 34-px stub reaching 96 px back through a door as wide as it is the corridor's end.
+    ``recess=0`` turns the closet rule off."""
+    stub = (slice(100, 196), slice(450, 484))
+    labels, front, cut, doors = _merged_beside_a_closet(stub, ((467.0, 198.0), 34.0, (1, 3), 196, 450), recess=recess)
     assert 3 not in labels and cut not in doors  # the corridor's end joins it either way
     assert (2 in labels) is (recess > 0) and (front in doors) is (recess > 0)
 
 
 def test_a_doorways_pocket_with_a_door_on_each_face_joins_the_corridor():
-    """The same shallow rectangle off the corridor, but with a second door on its far face: the
-    pocket between the two faces of an outlined wall in a doorway, not a closet."""
-    from floortopo.graph.corridors import merge_corridor_pieces
-    from floortopo.graph.doors import DoorRegion
-    from floortopo.graph.rooms import describe_region
-
-    labels = np.zeros((260, 600), np.int32)
-    labels[200:234, 10:590] = 1
-    labels[180:196, 200:300] = 2
-    labels[60:176, 150:350] = 3
-    front = DoorRegion((250.0, 198.0), 100.0, (1, 2), "door", None, (196, 200, np.ones((4, 100), bool)))
-    back = DoorRegion((250.0, 178.0), 100.0, (2, 3), "door", None, (176, 200, np.ones((4, 100), bool)))
-    doors = [front, back]
-    regions = [describe_region(labels, k) for k in (1, 2, 3)]
-    merge_corridor_pieces(labels, regions, doors, {k: (None, None, None) for k in (1, 2, 3)}, {1})
+    """The same shallow rectangle off the corridor, but with a second door on its far face into a
+    room: the pocket between the two faces of an outlined wall in a doorway, not a closet."""
+    room = (slice(60, 176), slice(150, 350))
+    labels, front, back, doors = _merged_beside_a_closet(room, ((250.0, 178.0), 100.0, (2, 3), 176, 200))
     assert 2 not in labels and front not in doors and back.rooms == (1, 3)
 
 
