@@ -21,6 +21,15 @@ def test_registry_and_errors():
         create_segmenter("classical", max_gapp=3)
 
 
+def test_the_listing_names_each_segmenters_own_parameters():
+    """The listing is metadata kept apart from the classes (so it imports no torch): it must name
+    the parameters each class takes."""
+    from floortopo.segment import segmenter_class
+
+    for entry in list_segmenters():
+        assert entry["params"] == segmenter_class(entry["name"]).param_names(), entry["name"]
+
+
 def test_listing_imports_no_torch():
     code = "import sys, floortopo.segment as s; s.list_segmenters(); print('torch' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
