@@ -64,10 +64,18 @@ def rule_pick(row: dict, order: tuple, isolated_weight: float, lumped_weight: fl
                                 lumped_weight=lumped_weight, margin=margin)]
 
 
+def _rules_markdown(head: str, sets: list, rules: dict, cell) -> str:
+    """A markdown table: a row per rule, a column per set (``cell(rule, set)``) and their mean."""
+    lines = [f"| {head} | " + " | ".join(sets) + " | mean |", "|---" * (len(sets) + 2) + "|"]
+    for label, rule in rules.items():
+        vals = [cell(rule, s) for s in sets]
+        lines.append(f"| {label} | " + " | ".join(f"{v:.1f}" for v in vals) + f" | {sum(vals) / len(vals):.1f} |")
+    return "\n".join(lines)
+
+
 def rules_table(rows: list, names: list) -> str:
     """Per tuning set, (room TP - FP) / truth and (door TP - FP) / truth averaged, in %, for each
     segmenter alone and each candidate rule."""
-    sets = sorted({r["set"] for r in rows})
     rules = {n: (lambda r, n=n: n) for n in names}
     for order in (tuple(names), tuple(reversed(names))):
         for w in (0.0, 0.5, 1.0):
@@ -75,34 +83,31 @@ def rules_table(rows: list, names: list) -> str:
                 for m in (0.0, 0.1):
                     rules[f"{'>'.join(order)} w{w} l{lw} m{m}"] = \
                         lambda r, o=order, w=w, lw=lw, m=m: rule_pick(r, o, w, lw, m)
-    lines = ["| rule | " + " | ".join(sets) + " | mean |", "|---" * (len(sets) + 2) + "|"]
-    for label, rule in rules.items():
-        tot = collections.defaultdict(lambda: collections.Counter())
+
+    def cell(rule, s):
+        t = collections.Counter()
         for r in rows:
-            tot[r["set"]].update({k: v for k, v in r[rule(r)].items() if k != "features"})
-        vals = [50 * (t["rooms_tp"] - t["rooms_fp"]) / t["truth_rooms"] + 50 * (t["doors_tp"] - t["doors_fp"]) /
-                t["truth_doors"] for t in (tot[s] for s in sets)]
-        lines.append(f"| {label} | " + " | ".join(f"{v:.1f}" for v in vals) + f" | {sum(vals) / len(vals):.1f} |")
-    return "\n".join(lines)
+            if r["set"] == s:
+                t.update({k: v for k, v in r[rule(r)].items() if k != "features"})
+        return (50 * (t["rooms_tp"] - t["rooms_fp"]) / t["truth_rooms"]
+                + 50 * (t["doors_tp"] - t["doors_fp"]) / t["truth_doors"])
+
+    return _rules_markdown("rule", sorted({r["set"] for r in rows}), rules, cell)
 
 
 def pixel_rules_table(rows: list, names: list, protocol: str) -> str:
     """Per tuning set, the mean of wall and opening IoU (pooled over the set's plans), in %, for each
     segmenter alone and for each rule deciding whose pixels ``segment`` returns."""
-    sets = sorted({r["set"] for r in rows})
     rules = {n: (lambda r, n=n: n) for n in names}
     for order in (tuple(names), tuple(reversed(names))):
         for m in (0.0, 0.1, 0.25, 0.5, 1.0):
             rules[f"{'>'.join(order)} w0.5 l1.0 m{m}"] = lambda r, o=order, m=m: rule_pick(r[protocol], o, 0.5, 1.0, m)
-    lines = [f"| rule ({protocol}) | " + " | ".join(sets) + " | mean |", "|---" * (len(sets) + 2) + "|"]
-    for label, rule in rules.items():
-        vals = []
-        for s in sets:
-            cm = sum(np.asarray(r[protocol][rule(r)]["confusion"]) for r in rows if r["set"] == s)
-            iou = scores(cm)["iou"]
-            vals.append(50 * (iou[1] + iou[2]))
-        lines.append(f"| {label} | " + " | ".join(f"{v:.1f}" for v in vals) + f" | {sum(vals) / len(vals):.1f} |")
-    return "\n".join(lines)
+
+    def cell(rule, s):
+        iou = scores(sum(np.asarray(r[protocol][rule(r)]["confusion"]) for r in rows if r["set"] == s))["iou"]
+        return 50 * (iou[1] + iou[2])
+
+    return _rules_markdown(f"rule ({protocol})", sorted({r["set"] for r in rows}), rules, cell)
 
 
 def pixel_rows(names: list) -> list:
