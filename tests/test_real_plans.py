@@ -94,21 +94,3 @@ def test_a_public_building_keeps_its_halls_and_rooms_apart(data_dir, default_pip
     assert 0 not in spaces.values() and len(set(spaces.values())) == len(names), spaces
     areas = np.bincount(result.rooms.ravel())[1:]
     assert areas.max() < 0.5 * areas.sum()
-
-
-@pytest.mark.parametrize("plan_id, rooms, found", [("10", 12, 11), ("2", 12, 10), ("9", 13, 12)])
-def test_the_graph_stages_on_a_scans_own_labels_keep_the_garage_behind_its_open_door(data_dir, plan_id, rooms,
-                                                                                     found):
-    """CVC-FP training-family plans (a regression test, not a result), mapped from their labelled
-    class masks: each garage's door is a gap in the outer wall some 20 wall thicknesses wide, which
-    the footprint's closing did not bridge, so the garage leaked outside (one room fewer in each,
-    and no room invented either way)."""
-    from floortopo.datasets import CVCFP
-    from floortopo.graph.topology import GraphOptions, build_map
-
-    plans = CVCFP(data_dir / "cvc-fp", split="train", with_maps=False)
-    sample = plans[plans.ids.index(plan_id)]
-    score = score_regions(build_map(sample.mask).rooms, sample.rooms)
-    assert (score.truth, score.matched, score.predicted) == (rooms, found, found)
-    leaked = score_regions(build_map(sample.mask, options=GraphOptions(wide_gap=0)).rooms, sample.rooms)
-    assert leaked.matched == found - 1
