@@ -244,48 +244,6 @@ def test_a_margin_fenced_by_dimension_lines_is_outside_but_a_railed_balcony_is_a
     assert missed.rooms[100, 80] != 0 and missed.rooms[210, 80] == 0
 
 
-def garage_plan(opening: int):
-    """A house of two rooms (a door between them, one to the outside) in 4 px partitions and an 8 px
-    outer wall; the right room, a garage, has a gap ``opening`` px wide in its bottom wall; doors
-    are 40 px wide."""
-    m = np.zeros((260, 420), np.uint8)
-    m[20:28, 20:400] = m[212:220, 20:400] = WALL
-    m[20:220, 20:28] = m[20:220, 392:400] = WALL
-    m[28:212, 180:184] = WALL
-    m[100:140, 180:184] = DOOR
-    m[212:220, 60:100] = DOOR
-    mid = 290
-    m[212:220, mid - opening // 2:mid + opening // 2] = 0
-    return m
-
-
-@pytest.mark.parametrize("opening", [110, 130])
-def test_a_garage_behind_its_wide_open_door_is_a_room(opening):
-    m = garage_plan(opening)
-    leaked = build_map(m, options=GraphOptions(wide_gap=0))
-    assert leaked.rooms[120, 290] == 0  # its door is too wide for the footprint's closing: outside
-    topo = build_map(m)
-    garage, house = topo.rooms[120, 290], topo.rooms[120, 100]
-    assert garage != 0 and house != 0 and garage != house
-    assert topo.rooms[240, 290] == 0  # the outside stays outside
-    assert len(topo.map.nodes_of("door")) == 1
-    entrances = sorted((round(o["x"]), o["rooms"] == [f"room:{garage - 1}"]) for o in topo.map.nodes_of("opening"))
-    assert entrances == [(80, False), (290, True)]  # the house's own door, and the garage door
-
-
-def test_a_courtyard_between_two_wings_in_line_is_not_a_room():
-    """A U-shaped building, its wings' end walls in one line across a courtyard ten doors wide."""
-    m = np.zeros((300, 520), np.uint8)
-    m[20:32, 20:500] = WALL
-    for x0 in (20, 380):  # two wings, each one room with a door to the outside
-        m[20:280, x0:x0 + 12] = m[20:280, x0 + 108:x0 + 120] = m[268:280, x0:x0 + 120] = WALL
-        m[268:280, x0 + 40:x0 + 70] = DOOR
-    m[120:150, 128:140] = DOOR  # the left wing's door into the courtyard
-    topo = build_map(m)
-    assert topo.rooms[200, 260] == 0
-    assert topo.rooms[200, 80] != 0 and topo.rooms[200, 440] != 0
-
-
 def test_a_car_in_the_room_is_no_room_though_its_outline_has_a_gap_but_a_closet_in_the_corner_is():
     """Two rooms with a door between them; in the left one a car, drawn as a closed outline split by
     its windscreen, with a gap in its side read as a door; in the right one's corner a closet whose

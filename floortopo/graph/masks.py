@@ -18,9 +18,6 @@ class Masks:
     window: np.ndarray  # (H, W) bool, openings a segmenter called windows
     free: np.ndarray  # (H, W) bool, neither wall nor opening
     thickness: float  # measured wall thickness, px
-    # the heavier walls' width, px: the 90th percentile of the wall strokes by length drawn (dimension
-    # lines, when a segmenter reads them as walls, can be three quarters of the length drawn)
-    heavy: float
     door_parts: Parts  # the door and window regions, labelled (find_doors takes them as they are)
     window_parts: Parts
 
@@ -81,7 +78,6 @@ def denoise(classes, *, close_fraction: float = 1.0, min_door_fraction: float = 
     wall = wall | (door & ~kept_door) | (window & ~kept_window)
     door, window = kept_door, kept_window
     free = ~(wall | door | window)
-    heavy = ridge_width(wall, 0.9) or t
-    return Masks(wall, door, window, free, t, heavy, door_parts, window_parts)
+    return Masks(wall, door, window, free, t, door_parts, window_parts)
 
 

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..raster import border_labels, framed
+from ..raster import border_labels, framed, ridge_width
 
 
 @dataclass
@@ -53,50 +53,16 @@ def building_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
     return (inside > 0) | barrier
 
 
-def collinear_gaps(barrier: np.ndarray, thickness: float, heavy: float, max_gap: float) -> np.ndarray:
-    """Wall-thick bands across the gaps, up to ``max_gap`` px wide, between the ends of two straight
-    wall pieces in one line (horizontal or vertical): a garage door or a wide entrance drawn open.
-
-    :func:`building_footprint` closes any gap up to its radius, but its edge across a gap sags into
-    the building by up to half the gap, so a room behind a gap much wider than the walls are thick
-    (a garage behind its open door) leaks out all the same; a band in the line of the wall does not
-    sag. Only gaps between pieces in line count: two wings' parallel walls are not bridged.
-    ``thickness``: the partitions' width, ``heavy``: the outer walls' (often twice as wide), px.
-    """
-    import cv2
-
-    out = np.zeros(barrier.shape, bool)
-    t, heavy = max(float(thickness), 2.0), max(float(heavy), float(thickness), 2.0)
-    if max_gap <= 2 * heavy or not barrier.any():
-        return out
-    across = max(8, int(round(2.5 * heavy)))  # pieces standing this tall are crossing walls, not anchors
-    for flip in (lambda a: a, np.transpose):
-        b = np.ascontiguousarray(flip(barrier)).astype(np.uint8)
-        crossing = cv2.morphologyEx(b, cv2.MORPH_OPEN, np.ones((across, 1), np.uint8))
-        pieces = cv2.morphologyEx(b & (1 - crossing), cv2.MORPH_OPEN, np.ones((1, int(2 * t)), np.uint8))
-        gap = cv2.morphologyEx(pieces, cv2.MORPH_CLOSE, np.ones((1, int(max_gap) | 1), np.uint8)) & (1 - b)
-        n, labels, stats, _ = cv2.connectedComponentsWithStats(gap, connectivity=4)
-        keep = np.zeros(n, bool)
-        for i in range(1, n):
-            x, y, gw, gh, area = stats[i]
-            if gw <= 2 * heavy or gh < 0.5 * t or gh > 1.5 * heavy + 3 or area < 0.5 * gw * gh:
-                continue
-            rows = slice(y, y + gh)
-            left = pieces[rows, max(0, x - 2):x].any(axis=1).mean() if x >= 2 else 0.0
-            right = pieces[rows, x + gw:x + gw + 2].any(axis=1).mean() if x + gw + 2 <= b.shape[1] else 0.0
-            keep[i] = left >= 0.5 and right >= 0.5
-        out |= flip(keep[labels])
-    return out
-
-
-def heavy_strokes(wall: np.ndarray, fraction: float, heavy: float) -> np.ndarray:
-    """The walls less their strokes thinner than ``fraction`` of the heavier walls' width ``heavy``
-    (see :class:`~floortopo.graph.masks.Masks`): the dimension lines, hatching and frame lines a
+def heavy_strokes(wall: np.ndarray, fraction: float) -> np.ndarray:
+    """The walls less their strokes thinner than ``fraction`` of the heavier walls' width (the 90th
+    percentile of the wall strokes by length drawn: dimension lines, when a segmenter reads them as
+    walls, can be three quarters of the length drawn): the dimension lines, hatching and frame lines a
     segmenter reads as walls round a building drawn in heavier walls. Where the walls are one weight
     (a hairline CAD plan) the kernel is under 2 px and the walls come back as they are."""
     import cv2
 
-    k = int(fraction * heavy)
+    heavy = ridge_width(wall, 0.9) if fraction > 0 else None
+    k = int(fraction * heavy) if heavy else 0
     if k < 2:
         return wall
     kernel = np.ones((k, k), np.uint8)

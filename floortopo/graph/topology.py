@@ -8,11 +8,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..mapschema import FloorMap
-from ..raster import label_parts
 from .corridors import is_corridor, merge_corridor_pieces, region_shape
 from .doors import DoorRegion, add_door_node, find_doors
 from .masks import denoise
-from .rooms import (collinear_gaps, doorless_small_rooms, enclosed_fixtures, enclosing_footprint, exterior_mask,
+from .rooms import (doorless_small_rooms, enclosed_fixtures, enclosing_footprint, exterior_mask,
                     heavy_strokes, islands, label_rooms, split_at_necks, thinly_closed)
 from .semantic import name_of, room_texts
 from .skeleton import corridor_graph, corridor_width
@@ -54,7 +53,6 @@ class GraphOptions:
     neck_part: float = 0.15
     footprint_gap: float = 6.0  # outer-wall gaps up to this many wall thicknesses still enclose rooms (more
     # where the building would not close otherwise: see enclosing_footprint)
-    wide_gap: float = 3.5  # ...and gaps in line with the wall up to this many median door widths (see collinear_gaps)
     # a space the footprint encloses only by closing gaps, and which runs along walls heavier than
     # margin_stroke * the heavy walls' width for under margin_share of its outline, is a margin fenced
     # by dimension lines (see thinly_closed). Tuning sets, against no rule: R3D train unet maps room
@@ -94,13 +92,7 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
 
     masks = denoise(classes, close_fraction=options.close_fraction, min_door_fraction=options.min_door_fraction)
     lap("denoise")
-    door_sides = masks.door_parts.stats[1:, 2:4]
-    door_width = float(np.median(door_sides.max(axis=1))) if len(door_sides) else 0.0
-    gaps = np.zeros(masks.free.shape, bool)
-    if options.wide_gap > 0 and door_width:
-        gaps = collinear_gaps(~masks.free, masks.thickness, masks.heavy, options.wide_gap * door_width)
-    radius = max(1, int(round(options.footprint_gap * masks.thickness)))
-    footprint = enclosing_footprint(~masks.free | gaps, radius)
+    footprint = enclosing_footprint(~masks.free, max(1, int(round(options.footprint_gap * masks.thickness))))
     min_area = max(options.min_room_area, (options.room_fraction * masks.thickness) ** 2,
                    options.footprint_fraction * float(np.count_nonzero(footprint)))
     labels, regions = label_rooms(masks.free, min_area=min_area, relative_min_area=options.relative_min_area,
@@ -108,19 +100,20 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     if options.margin_stroke > 0:
         footprint, regions = _drop_margins(masks, labels, regions, footprint, options)
     cuts = []
-    if options.neck_fraction > 0 and door_width:
-        neck = options.neck_fraction * door_width
+    door_sides = masks.door_parts.stats[1:, 2:4]
+    if options.neck_fraction > 0 and len(door_sides):
+        neck = options.neck_fraction * float(np.median(door_sides.max(axis=1)))
         part = max(min_area, options.neck_part * float(np.median([r.area for r in regions]))) if regions else min_area
         regions, cuts = split_at_necks(labels, regions, neck=neck, ratio=options.neck_ratio, min_area=part,
                                        thickness=masks.thickness)
     outside = masks.free & ~footprint
     lap("rooms")
-    doors = _doors(masks, gaps, labels, outside, min_entrance=2 * radius)
+    doors = find_doors(masks.door_parts, masks.window_parts, labels, outside)
     specks = doorless_small_rooms(regions, doors, door_area=options.closet_door_area)
     if specks:  # the doors again, as they are without the specks
         labels[np.isin(labels, list(specks))] = 0
         regions = [r for r in regions if r.label not in specks]
-        doors = _doors(masks, gaps, labels, outside, min_entrance=2 * radius)
+        doors = find_doors(masks.door_parts, masks.window_parts, labels, outside)
     doors += _passages(cuts, doors)
     for d in doors:
         if d.kind == "stray":  # free space again, so a corridor's skeleton runs on through it
@@ -177,20 +170,10 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     return Topology(fmap, labels, timings)
 
 
-def _doors(masks, gaps, labels, outside, *, min_entrance: float) -> list:
-    """The door regions, and an entrance where a gap in line with the outer wall, wider than
-    ``min_entrance`` px, leads out (a garage door; see :func:`~floortopo.graph.rooms.collinear_gaps`).
-    A gap inside is part of the space it opens, or of the two it joins, already. Narrower gaps the
-    footprint closed before wide ones were bridged; they stay without a node, as they were."""
-    doors = find_doors(masks.door_parts, masks.window_parts, labels, outside)
-    wide = label_parts(gaps, min_area=np.inf, min_length=min_entrance)
-    return doors + [d for d in find_doors(wide, np.zeros_like(gaps), labels, outside) if d.kind == "opening"]
-
-
 def _drop_margins(masks, labels, regions, footprint, options):
     """The footprint and regions less the margins that thin strokes fence (see
     :func:`~floortopo.graph.rooms.thinly_closed`); ``labels`` is cleared there in place."""
-    heavy = heavy_strokes(masks.wall, options.margin_stroke, masks.heavy) | masks.door | masks.window
+    heavy = heavy_strokes(masks.wall, options.margin_stroke) | masks.door | masks.window
     light = (masks.wall & ~heavy) | (masks.free & ~footprint)
     margins = thinly_closed(labels, regions, heavy, light, exterior_mask(masks.free), min_share=options.margin_share)
     if not margins:
