@@ -110,6 +110,25 @@ def pixel_rules_table(rows: list, names: list, protocol: str) -> str:
     return _rules_markdown(f"rule ({protocol})", sorted({r["set"] for r in rows}), rules, cell)
 
 
+def map_rows(names: list) -> list:
+    """Per tuning plan: each segmenter's map (no OCR) scored against the truth, and its features
+    (what auto chooses by)."""
+    pipes = {n: Pipeline.from_config(segmenter=n, ocr="none") for n in names}
+    rows = []
+    for kind, pid, image, truth, rooms_only, _ in tuning_plans():
+        row = {"set": kind, "plan": pid}
+        for name, pipe in pipes.items():
+            result = pipe.run(image)
+            pred = corridors_as_rooms(result.map) if rooms_only else result.map
+            s = score_maps(pred, truth)
+            row[name] = {"rooms_tp": s.rooms.tp, "rooms_fp": s.rooms.fp, "doors_tp": s.doors.tp,
+                         "doors_fp": s.doors.fp, "truth_rooms": s.rooms.truth, "truth_doors": s.doors.truth,
+                         "features": map_features(result)}
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+    return rows
+
+
 def pixel_rows(names: list) -> list:
     """Per tuning plan, at the 512 protocol and at native size: each segmenter's pixel confusion
     against the truth, and the features of the map it gives that same image (what auto chooses by)."""
@@ -136,7 +155,7 @@ def write_rules(rows: list, names: list) -> None:
             "`AutoSegmenter(candidates=(a, b), isolated_weight=W, lumped_weight=L, margin=M)`. Cells: the mean of "
             "(room TP - FP) / truth and (door TP - FP) / truth, %. Tuned on all of these; nothing here is held out.\n\n"
             + rules_table(rows, names) + "\n")
-    (Path(__file__).parent / "results" / "chooser.md").write_text(text)
+    (RESULTS / "chooser.md").write_text(text)
     print(text)
 
 
@@ -161,7 +180,7 @@ def write_pixel_rules(args, names: list) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--segmenters", default="unet,classical")
-    ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "chooser.json"))
+    ap.add_argument("--out", default=str(RESULTS / "chooser.json"))
     ap.add_argument("--rules-only", action="store_true", help="score the rules on the rows in --out")
     ap.add_argument("--pixels", action="store_true",
                     help="whose pixels segment() returns: rows to chooser_pixels.json, rules to chooser_pixels.md")
@@ -173,19 +192,7 @@ def main() -> None:
         write_rules(json.loads(Path(args.out).read_text()), args.segmenters.split(","))
         return
     names = args.segmenters.split(",")
-    pipes = {n: Pipeline.from_config(segmenter=n, ocr="none") for n in names}
-    rows = []
-    for kind, pid, image, truth, rooms_only, _ in tuning_plans():
-        row = {"set": kind, "plan": pid}
-        for name, pipe in pipes.items():
-            result = pipe.run(image)
-            pred = corridors_as_rooms(result.map) if rooms_only else result.map
-            s = score_maps(pred, truth)
-            row[name] = {"rooms_tp": s.rooms.tp, "rooms_fp": s.rooms.fp, "doors_tp": s.doors.tp,
-                         "doors_fp": s.doors.fp, "truth_rooms": s.rooms.truth, "truth_doors": s.doors.truth,
-                         "features": map_features(result)}
-        rows.append(row)
-        print(json.dumps(row), flush=True)
+    rows = map_rows(names)
     Path(args.out).write_text(json.dumps(rows, indent=1) + "\n")
     write_rules(rows, names)
 
