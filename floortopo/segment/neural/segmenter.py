@@ -63,11 +63,18 @@ class NeuralSegmenter(Segmenter):
         return self._segment_all([rgb], batch=1, for_map=True)[0]
 
     def segment_many(self, images, *, batch: int = 4) -> list[np.ndarray]:
-        """Class maps for many plans; tiles from all of them go through the network ``batch`` at a time."""
+        """Class maps for many plans; tiles from all of them go through the network ``batch`` at a time
+        (a plan drawn at an angle goes alone, turned upright as :meth:`segment` turns it)."""
         from ...imageio import load_image
+        from ..orientation import plan_angle
 
         check_positive(type(self).__name__, batch=batch)
-        return self._segment_all([load_image(i) for i in images], batch=int(batch))
+        rgbs = [load_image(i) for i in images]
+        upright = [k for k, rgb in enumerate(rgbs) if plan_angle(rgb) == 0.0]
+        out = [None if k in upright else self.segment(rgb) for k, rgb in enumerate(rgbs)]
+        for k, classes in zip(upright, self._segment_all([rgbs[k] for k in upright], batch=int(batch)) if upright else []):
+            out[k] = classes
+        return out
 
     def _segment_all(self, rgbs: list, batch: int, *, for_map: bool = False) -> list[np.ndarray]:
         """Class maps decided with the weights' ``class_bias``, or ``for_map`` with their ``map_bias``
