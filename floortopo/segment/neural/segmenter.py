@@ -70,11 +70,10 @@ class NeuralSegmenter(Segmenter):
 
         check_positive(type(self).__name__, batch=batch)
         rgbs = [load_image(i) for i in images]
-        upright = [k for k, rgb in enumerate(rgbs) if plan_angle(rgb) == 0.0]
-        out = [None if k in upright else self.segment(rgb) for k, rgb in enumerate(rgbs)]
-        for k, classes in zip(upright, self._segment_all([rgbs[k] for k in upright], batch=int(batch)) if upright else []):
-            out[k] = classes
-        return out
+        upright = [plan_angle(rgb) == 0.0 for rgb in rgbs]
+        batched = iter(self._segment_all([rgb for rgb, up in zip(rgbs, upright) if up], batch=int(batch))
+                       if any(upright) else [])
+        return [next(batched) if up else self.segment(rgb) for rgb, up in zip(rgbs, upright)]
 
     def _segment_all(self, rgbs: list, batch: int, *, for_map: bool = False) -> list[np.ndarray]:
         """Class maps decided with the weights' ``class_bias``, or ``for_map`` with their ``map_bias``
