@@ -446,3 +446,24 @@ def test_classical_reads_hairline_walls_beside_heavier_strokes():
     plan = generate_plan("varied", seed=5000, index=2, family="hairline")
     score = score_maps(build_map(ClassicalSegmenter().segment(plan.image)).map, plan.map)
     assert score.rooms.truth == 12 and score.rooms.tp >= 8 and score.rooms.fp <= 4
+
+
+def test_auto_keeps_a_map_whose_rooms_no_door_joins_over_an_empty_one():
+    """A segmenter that reads every wall but no door (each room on its own: joined 1 of about 20
+    spaces, a score below zero) still beats one that sees nothing, which comes first (faint tuning
+    plans of seed 5300: classical's empty map once beat unet's map of 11 rooms)."""
+    from floortopo.graph.topology import build_map, map_features
+    from floortopo.segment.auto import AutoSegmenter, kept_candidate
+    from floortopo.synth import generate_plan
+
+    plan = generate_plan("hospital", seed=4700, index=0)
+    doorless_mask = np.where(plan.mask == 2, WALL, plan.mask).astype(np.uint8)
+    doorless = map_features(build_map(doorless_mask))
+    assert doorless["spaces"] > 10 and doorless["joined"] == 1
+    blind = map_features(build_map(np.zeros_like(plan.mask)))
+    assert kept_candidate([blind, doorless], isolated_weight=0.5, lumped_weight=1.0, margin=0.1) == 1
+    assert kept_candidate([blind, blind], isolated_weight=0.5, lumped_weight=1.0, margin=0.1) == 0
+    auto = AutoSegmenter(candidates=(fixed_segmenter("blind", np.zeros_like(plan.mask)),
+                                     fixed_segmenter("doorless", doorless_mask)), pixels=None)
+    auto.map_classes(plan.image)
+    assert auto.last_choice == "doorless"

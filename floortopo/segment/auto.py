@@ -5,7 +5,7 @@ holds together: the spaces in its largest set joined by doors, less ``isolated_w
 space cut off from that set, the whole scaled down by the share of the enclosed space that its
 largest space holds — a segmenter that misreads a drawing style leaves rooms merged into one
 (walls missed), leaking outside or cut off, or invents spaces no door reaches (hatching read as
-rooms). Within ``margin`` of the best, the earlier candidate wins. The rule was chosen on tuning
+rooms). Within ``margin`` of the best, the earlier candidate wins; an empty map never does, unless all are. The rule was chosen on tuning
 plans only (``benchmarks/chooser.py``): classical first (it is exact on the drawings it knows),
 the isolation weight 0.5, the lumping weight 1, a margin of 0.1.
 
@@ -100,11 +100,15 @@ def kept_candidate(features, *, isolated_weight: float, lumped_weight: float, ma
     """Which of the candidates, given as their maps' :func:`~floortopo.graph.topology.map_features` in
     order of preference, auto keeps. A map's score is ``joined - isolated_weight * (spaces - joined)``,
     less ``lumped_weight`` times the share of the enclosed space its largest space holds of that
-    score's size; a later candidate must beat the best earlier one by ``margin`` times its size."""
+    score's size; a later candidate must beat the best earlier one by ``margin`` times its size. A map
+    with no space at all is kept only where every candidate's is empty: a map of rooms that no door
+    joins scores below zero, and lost to an empty one."""
     best = None
     for k, f in enumerate(features):
+        if not f["spaces"]:
+            continue
         score = f["joined"] - isolated_weight * (f["spaces"] - f["joined"])
         score -= lumped_weight * f["largest"] * abs(score)
         if best is None or score > best[0] + margin * abs(best[0]) + 1e-9:
             best = (score, k)
-    return best[1]
+    return best[1] if best else 0
