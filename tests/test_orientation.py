@@ -87,3 +87,22 @@ def test_the_turned_copy_of_a_real_plan_maps_like_its_upright_copy(data_dir):
         counts[name] = (len(fmap.nodes_of("room")) + len(fmap.nodes_of("corridor")), len(fmap.nodes_of("door")))
     assert counts["turned"][0] >= 8 and counts["turned"][1] >= 7, counts
     assert counts["upright"][0] - counts["turned"][0] <= 2, counts
+
+
+def test_a_turned_plan_on_a_sheet_of_upright_ones_is_turned_on_its_own(data_dir):
+    """The whole multi.jpg sheet is upright as a whole (three of its four copies are); its turned copy
+    (top left, 574 x 612 px) is segmented on its own, turned upright: 6 spaces there, 3 before."""
+    from floortopo.imageio import load_image
+    from floortopo.pipeline import Pipeline
+    from floortopo.segment.orientation import plan_parts
+
+    sheet = load_image(data_dir / "real-dev" / "cubicasa-style" / "multi.jpg")
+    assert plan_angle(sheet) == 0.0
+    parts = plan_parts(sheet)
+    assert len(parts) == 4
+    turned = [box for mask, box in parts if plan_angle(sheet[box[1]:box[1] + box[3], box[0]:box[0] + box[2]])]
+    assert len(turned) == 1 and turned[0][0] < 20 and turned[0][1] < 20
+    fmap = Pipeline.from_config("default", ocr="none").run(sheet).map
+    x, y, w, h = turned[0]
+    inside = [n for n in fmap.nodes_of("room") + fmap.nodes_of("corridor") if x <= n["x"] < x + w and y <= n["y"] < y + h]
+    assert len(inside) >= 5, len(inside)

@@ -17,17 +17,23 @@ SMALL_SKEW = 3.0
 #: seeds (every wall family, both presets) score 1.46-3.04, the real estate-agent plan turned 25 degrees
 #: in real-dev's cubicasa-style multi.jpg 2.1; upright plans at most 1.13 (R3D train, CVC-FP, real-dev,
 #: the tuning seeds; CMU Gates, 4 degrees off, 1.11). Checked once on held-out sets: R3D test's round
-#: plan 62.jpg 1.22, nothing else above 1.06, so no held-out plan is turned
+#: plan 62.jpg 1.22, nothing else above 1.06, so no held-out plan is turned. Of 408 plans of every set,
+#: 24 are sheets of several parts (plan_parts) and only real-dev's multi.jpg has a turned one
 MIN_GAIN = 1.4
 _SIDE = 256  # px; the angle is searched on a copy this size, in steps of _STEP degrees, then of 0.2
 _STEP = 2.0
 _PAPER_NOISE = 32.0  # grey levels
+_PART_GAP = 0.04  # of the sheet's longer side: ink groups this far apart are plans of their own
 
 
 def plan_angle(rgb: np.ndarray) -> float:
     """The rotation, degrees (OpenCV's sign: counter-clockwise), that makes ``rgb``'s walls
     axis-aligned, if it is more than :data:`SMALL_SKEW`; else 0."""
-    small = _darkness(rgb, _SIDE)
+    return _angle(_darkness(rgb, _SIDE))
+
+
+def _angle(small: np.ndarray) -> float:
+    """:func:`plan_angle` of a plan's :func:`_darkness` copy."""
     coarse = {a: _peakedness(small, a) for a in np.arange(-44.0, 45.0, _STEP)}
     near = max(v for a, v in coarse.items() if abs(a) <= SMALL_SKEW)
     far = max((a for a in coarse if abs(a) > SMALL_SKEW), key=coarse.get)
@@ -67,20 +73,89 @@ def _peakedness(dark: np.ndarray, angle: float) -> float:
 
 def segment_upright(rgb: np.ndarray, segment) -> np.ndarray:
     """``segment(rgb)``, on ``rgb`` turned upright first where :func:`plan_angle` finds it drawn at an
-    angle; the class map comes back in ``rgb``'s own frame and size."""
+    angle; the class map comes back in ``rgb``'s own frame and size. On a sheet of several plans (see
+    :func:`plan_parts`) each turned plan is segmented on its own, turned upright, and the rest of the
+    sheet as it is."""
+    small = _darkness(rgb, _SIDE)
+    angle = _angle(small)
+    if angle != 0.0:
+        return _segment_turned(rgb, segment, angle)
+    parts = plan_parts(rgb, small)
+    paper = _paper(rgb)
+    turned = []
+    for mask, box in parts if len(parts) > 1 else []:
+        part_angle = plan_angle(_part(rgb, mask, box, paper))
+        if part_angle != 0.0:
+            turned.append((mask, box, part_angle))
+    if not turned:
+        return segment(rgb)
+    sheet = rgb.copy()
+    for mask, _, _ in turned:
+        sheet[mask] = paper
+    classes = segment(sheet)
+    for mask, (x, y, w, h), part_angle in turned:
+        inside = mask[y:y + h, x:x + w]
+        classes[y:y + h, x:x + w][inside] = _segment_turned(_part(rgb, mask, (x, y, w, h), paper), segment,
+                                                            part_angle)[inside]
+    return classes
+
+
+def _part(rgb: np.ndarray, mask: np.ndarray, box: tuple, paper: tuple) -> np.ndarray:
+    """The crop of ``rgb`` to ``box``, paper wherever ``mask`` (one plan of a sheet) is not."""
+    x, y, w, h = box
+    crop = rgb[y:y + h, x:x + w].copy()
+    crop[~mask[y:y + h, x:x + w]] = paper
+    return crop
+
+
+def plan_parts(rgb: np.ndarray, small: np.ndarray | None = None, *, share: float = 0.25) -> list:
+    """The plans drawn side by side on a sheet: ``(mask, (x, y, w, h))`` for each group of ink that
+    the others leave apart by :data:`_PART_GAP` of the sheet's side and that holds at least ``share``
+    of the largest group's ink (a title or a legend does not count); [] for a sheet of one plan.
+    ``small``: the plan's :func:`_darkness` copy, where the caller has it."""
     import cv2
 
-    angle = plan_angle(rgb)
-    if angle == 0.0:
-        return segment(rgb)
+    small = _darkness(rgb, _SIDE) if small is None else small
+    ink = (small > 0).astype(np.uint8)
+    k = max(3, int(_PART_GAP * _SIDE)) | 1
+    n, labels = cv2.connectedComponents(cv2.dilate(ink, np.ones((k, k), np.uint8)), connectivity=8)
+    if n < 3:  # one group of ink or none: a sheet of one plan
+        return []
+    weight = np.bincount(labels.ravel(), weights=ink.ravel(), minlength=n)
+    h, w = rgb.shape[:2]
+    canvas = small.shape[0]
+    scale = min(1.0, _SIDE / max(h, w))
+    y0, x0 = (canvas - int(round(h * scale))) // 2, (canvas - int(round(w * scale))) // 2
+    parts = []
+    for label in range(1, n):
+        if weight[label] < share * weight[1:].max():
+            continue
+        part = (labels == label).astype(np.uint8)[y0:y0 + int(round(h * scale)), x0:x0 + int(round(w * scale))]
+        mask = cv2.resize(part, (w, h), interpolation=cv2.INTER_NEAREST) > 0
+        ys, xs = np.nonzero(mask)
+        parts.append((mask, (int(xs.min()), int(ys.min()), int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1))))
+    return parts
+
+
+def _paper(rgb: np.ndarray) -> tuple:
+    """The paper's colour: the mean of the plan's lightest tenth."""
+    import cv2
+
+    lum = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+    return tuple(int(v) for v in rgb[lum >= np.percentile(lum, 90)].mean(axis=0))
+
+
+def _segment_turned(rgb: np.ndarray, segment, angle: float) -> np.ndarray:
+    """``segment`` on ``rgb`` turned ``angle`` degrees on a canvas that holds every corner, its class
+    map turned back into ``rgb``'s frame."""
+    import cv2
+
     h, w = rgb.shape[:2]
     side = int(np.ceil(np.hypot(h, w)))
     m = cv2.getRotationMatrix2D((w / 2, h / 2), angle, 1.0)
-    m[:, 2] += ((side - w) / 2, (side - h) / 2)  # centred on a canvas that holds every corner
-    lum = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
-    paper = tuple(int(v) for v in rgb[lum >= np.percentile(lum, 90)].mean(axis=0))
+    m[:, 2] += ((side - w) / 2, (side - h) / 2)
     turned = cv2.warpAffine(rgb, m, (side, side), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
-                            borderValue=paper)
+                            borderValue=_paper(rgb))
     classes = segment(turned)
     back = cv2.invertAffineTransform(m)
     return cv2.warpAffine(classes, back, (w, h), flags=cv2.INTER_NEAREST, borderMode=cv2.BORDER_CONSTANT,
