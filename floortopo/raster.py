@@ -85,6 +85,28 @@ def ridge_widths(mask: np.ndarray, quantiles) -> tuple:
     return tuple(float(2 * np.quantile(ridge, q)) for q in quantiles)
 
 
+#: of a sheet's longer side: groups of drawing this far apart are plans of their own (drawn side by
+#: side on one sheet), each holding at least SHEET_SHARE of the largest group's (a title or a legend
+#: does not count)
+SHEET_GAP = 0.04
+SHEET_SHARE = 0.25
+
+
+def sheet_groups(mask: np.ndarray) -> tuple[np.ndarray, list]:
+    """``(labels, plans)``: ``mask`` (a small copy of a sheet's drawing) in groups :data:`SHEET_GAP`
+    apart, and the labels of those that are plans; ``plans`` is empty for a sheet of one plan."""
+    import cv2
+
+    mask = np.asarray(mask, np.uint8)
+    k = max(3, int(SHEET_GAP * max(mask.shape))) | 1
+    n, labels = cv2.connectedComponents(cv2.dilate(mask, np.ones((k, k), np.uint8)), connectivity=8)
+    if n < 3:  # one group or none
+        return labels, []
+    weight = np.bincount(labels.ravel(), weights=mask.ravel(), minlength=n)
+    plans = [g for g in range(1, n) if weight[g] >= SHEET_SHARE * weight[1:].max()]
+    return labels, plans if len(plans) > 1 else []
+
+
 def framed(image: np.ndarray, width: int = 1) -> np.ndarray:
     """``image`` inside a frame of zeros ``width`` px wide: ``np.pad``'s answer, in a fraction of its
     time (it costs tens of microseconds a call, and the graph stages frame every region)."""

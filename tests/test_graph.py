@@ -786,3 +786,22 @@ def test_corridors_scored_as_rooms_against_truth_without_corridors():
     assert not truth.nodes_of("corridor") and pred.nodes_of("corridor")
     assert score_maps(pred, truth).rooms.tp < len(truth.nodes_of("room"))
     assert score_maps(corridors_as_rooms(pred), truth).rooms.tp == len(truth.nodes_of("room"))
+
+
+def test_plans_drawn_side_by_side_on_one_sheet_each_get_their_own_footprint():
+    """Four copies of a plan whose windows were read as background (gaps in the outer wall), two by
+    two on one sheet: one convex hull round all four held the free space between them, its closing
+    radius grew until the copies ran together, and six rooms of 52 were lost. Each copy closes on
+    its own, as it does alone."""
+    from floortopo.synth import generate_plan
+
+    plan = generate_plan("residential", seed=9600, index=1)
+    mask = np.where(plan.mask == WINDOW, 0, plan.mask).astype(np.uint8)
+    h, w = mask.shape
+    gap = int(0.06 * w)
+    sheet = np.zeros((2 * h + gap, 2 * w + gap), np.uint8)
+    for y in (0, h + gap):
+        for x in (0, w + gap):
+            sheet[y:y + h, x:x + w] = mask
+    spaces = lambda m: len(m.nodes_of("room")) + len(m.nodes_of("corridor"))  # noqa: E731
+    assert spaces(build_map(sheet).map) == 4 * spaces(build_map(mask).map)

@@ -91,7 +91,8 @@ def test_the_turned_copy_of_a_real_plan_maps_like_its_upright_copy(data_dir):
 
 def test_a_turned_plan_on_a_sheet_of_upright_ones_is_turned_on_its_own(data_dir):
     """The whole multi.jpg sheet is upright as a whole (three of its four copies are); its turned copy
-    (top left, 574 x 612 px) is segmented on its own, turned upright: 6 spaces there, 3 before."""
+    (top left, 574 x 612 px) is segmented on its own, turned upright: 7 spaces there (3 before it
+    was turned, 6 before each plan of a sheet got a footprint of its own)."""
     from floortopo.imageio import load_image
     from floortopo.pipeline import Pipeline
     from floortopo.segment.orientation import plan_parts
@@ -105,4 +106,4 @@ def test_a_turned_plan_on_a_sheet_of_upright_ones_is_turned_on_its_own(data_dir)
     fmap = Pipeline.from_config("default", ocr="none").run(sheet).map
     x, y, w, h = turned[0]
     inside = [n for n in fmap.nodes_of("room") + fmap.nodes_of("corridor") if x <= n["x"] < x + w and y <= n["y"] < y + h]
-    assert len(inside) >= 5, len(inside)
+    assert len(inside) >= 6, len(inside)

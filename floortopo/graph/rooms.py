@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..raster import border_labels, framed, ridge_width
+from ..raster import border_labels, framed, ridge_width, sheet_groups
 
 
 @dataclass
@@ -94,6 +94,30 @@ def enclosing_footprint(barrier: np.ndarray, radius: int, *, min_inside: float =
     while total and (footprint & within).sum() < min_inside * total and radius < limit:
         radius = min(limit, 2 * radius)
         footprint = building_footprint(barrier, radius)
+    return footprint
+
+
+def sheet_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
+    """:func:`enclosing_footprint` of each building on the sheet (see
+    :func:`~floortopo.raster.sheet_groups`), united: plans drawn side by side
+    would otherwise share one convex hull, whose free space between them grows the closing radius
+    until the plans run together. Each building takes the barrier nearer to it than to any other
+    (its text, its dimension lines). A sheet of one building gets :func:`enclosing_footprint` itself."""
+    import cv2
+
+    scale = min(1.0, 512 / max(barrier.shape))
+    small = cv2.resize(barrier.astype(np.uint8), None, fx=scale, fy=scale, interpolation=cv2.INTER_NEAREST)
+    groups, buildings = sheet_groups(small)
+    if not buildings:
+        return enclosing_footprint(barrier, radius)
+    # the sheet cut into the cells of the points nearest each building
+    _, nearest = cv2.distanceTransformWithLabels((~np.isin(groups, buildings)).astype(np.uint8), cv2.DIST_L2, 3,
+                                                 labelType=cv2.DIST_LABEL_CCOMP)
+    cells = cv2.resize(nearest.astype(np.float32), (barrier.shape[1], barrier.shape[0]),
+                       interpolation=cv2.INTER_NEAREST).astype(np.int32)
+    footprint = np.zeros(barrier.shape, bool)
+    for cell in np.unique(nearest):
+        footprint |= enclosing_footprint(barrier & (cells == cell), radius)
     return footprint
 
 

@@ -11,8 +11,8 @@ from ..mapschema import FloorMap
 from .corridors import is_corridor, merge_corridor_pieces, region_shape
 from .doors import DoorRegion, add_door_node, find_doors
 from .masks import denoise
-from .rooms import (doorless_small_rooms, enclosed_fixtures, enclosing_footprint, exterior_mask,
-                    heavy_strokes, islands, label_rooms, split_at_necks, thinly_closed)
+from .rooms import (doorless_small_rooms, enclosed_fixtures, exterior_mask, heavy_strokes, islands, label_rooms,
+                    sheet_footprint, split_at_necks, thinly_closed)
 from .semantic import name_of, room_texts
 from .skeleton import corridor_graph, corridor_width
 
@@ -92,7 +92,7 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
 
     masks = denoise(classes, close_fraction=options.close_fraction, min_door_fraction=options.min_door_fraction)
     lap("denoise")
-    footprint = enclosing_footprint(~masks.free, max(1, int(round(options.footprint_gap * masks.thickness))))
+    footprint = sheet_footprint(~masks.free, max(1, int(round(options.footprint_gap * masks.thickness))))
     min_area = max(options.min_room_area, (options.room_fraction * masks.thickness) ** 2,
                    options.footprint_fraction * float(np.count_nonzero(footprint)))
     labels, regions = label_rooms(masks.free, min_area=min_area, relative_min_area=options.relative_min_area,

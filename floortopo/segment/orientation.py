@@ -23,7 +23,6 @@ MIN_GAIN = 1.4
 _SIDE = 256  # px; the angle is searched on a copy this size, in steps of _STEP degrees, then of 0.2
 _STEP = 2.0
 _PAPER_NOISE = 32.0  # grey levels
-_PART_GAP = 0.04  # of the sheet's longer side: ink groups this far apart are plans of their own
 
 
 def plan_angle(rgb: np.ndarray) -> float:
@@ -80,10 +79,9 @@ def segment_upright(rgb: np.ndarray, segment) -> np.ndarray:
     angle = _angle(small)
     if angle != 0.0:
         return _segment_turned(rgb, segment, angle)
-    parts = plan_parts(rgb, small)
     paper = _paper(rgb)
     turned = []
-    for mask, box in parts if len(parts) > 1 else []:
+    for mask, box in plan_parts(rgb, small):
         part_angle = plan_angle(_part(rgb, mask, box, paper))
         if part_angle != 0.0:
             turned.append((mask, box, part_angle))
@@ -108,29 +106,23 @@ def _part(rgb: np.ndarray, mask: np.ndarray, box: tuple, paper: tuple) -> np.nda
     return crop
 
 
-def plan_parts(rgb: np.ndarray, small: np.ndarray | None = None, *, share: float = 0.25) -> list:
-    """The plans drawn side by side on a sheet: ``(mask, (x, y, w, h))`` for each group of ink that
-    the others leave apart by :data:`_PART_GAP` of the sheet's side and that holds at least ``share``
-    of the largest group's ink (a title or a legend does not count); [] for a sheet of one plan.
-    ``small``: the plan's :func:`_darkness` copy, where the caller has it."""
+def plan_parts(rgb: np.ndarray, small: np.ndarray | None = None) -> list:
+    """The plans drawn side by side on a sheet (see :func:`~floortopo.raster.sheet_groups`):
+    ``(mask, (x, y, w, h))`` for each; [] for a sheet of one plan. ``small``: the plan's
+    :func:`_darkness` copy, where the caller has it."""
     import cv2
 
+    from ..raster import sheet_groups
+
     small = _darkness(rgb, _SIDE) if small is None else small
-    ink = (small > 0).astype(np.uint8)
-    k = max(3, int(_PART_GAP * _SIDE)) | 1
-    n, labels = cv2.connectedComponents(cv2.dilate(ink, np.ones((k, k), np.uint8)), connectivity=8)
-    if n < 3:  # one group of ink or none: a sheet of one plan
-        return []
-    weight = np.bincount(labels.ravel(), weights=ink.ravel(), minlength=n)
+    labels, plans = sheet_groups(small > 0)
     h, w = rgb.shape[:2]
-    canvas = small.shape[0]
     scale = min(1.0, _SIDE / max(h, w))
-    y0, x0 = (canvas - int(round(h * scale))) // 2, (canvas - int(round(w * scale))) // 2
+    sh, sw = int(round(h * scale)), int(round(w * scale))
+    y0, x0 = (small.shape[0] - sh) // 2, (small.shape[1] - sw) // 2
     parts = []
-    for label in range(1, n):
-        if weight[label] < share * weight[1:].max():
-            continue
-        part = (labels == label).astype(np.uint8)[y0:y0 + int(round(h * scale)), x0:x0 + int(round(w * scale))]
+    for label in plans:
+        part = (labels[y0:y0 + sh, x0:x0 + sw] == label).astype(np.uint8)
         mask = cv2.resize(part, (w, h), interpolation=cv2.INTER_NEAREST) > 0
         ys, xs = np.nonzero(mask)
         parts.append((mask, (int(xs.min()), int(ys.min()), int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1))))
