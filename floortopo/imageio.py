@@ -117,6 +117,32 @@ def _composite_on_white(rgba: np.ndarray) -> np.ndarray:
     return rgb.round().astype(np.uint8)
 
 
+def light_paper(rgb: np.ndarray) -> np.ndarray:
+    """``rgb`` as dark ink on light paper: a plan drawn light on dark paper (a blueprint, a CAD screen's
+    dark theme) comes back as its negative, any other as it is. Every segmenter and OCR backend reads
+    dark strokes on a light ground."""
+    return 255 - rgb if light_strokes(rgb) > 1.0 else rgb
+
+
+def light_strokes(rgb: np.ndarray) -> float:
+    """How many more of a plan's stroke pixels are lighter than its paper (the commonest grey level)
+    than darker, counted by more than 40 levels within 2 px of an edge, on a copy at most 512 px a side:
+    a white margin round dark grey paper counts only along its edge. Over R3D, CVC-FP, CubiCasa5K,
+    real-dev and the synthetic styles (dark grey paper included) at most 0.15; their negatives 6.8
+    or more."""
+    import cv2
+
+    if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+        raise InvalidImageError(f"expected an (H, W, 3) uint8 RGB array, got {rgb.dtype} {rgb.shape}")
+    scale = min(1.0, 512 / max(rgb.shape[:2]))
+    lum = cv2.cvtColor(cv2.resize(rgb, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA), cv2.COLOR_RGB2GRAY)
+    hist = np.bincount(cv2.GaussianBlur(lum, (0, 0), 1).ravel(), minlength=256)
+    paper = int(np.argmax(np.convolve(hist, np.ones(9), mode="same")))
+    near_edge = cv2.dilate(cv2.Canny(lum, 50, 150), np.ones((5, 5), np.uint8)) > 0
+    diff = lum.astype(np.int16) - paper
+    return float(((diff > 40) & near_edge).sum()) / max(1.0, float(((diff < -40) & near_edge).sum()))
+
+
 def level_paper(rgb: np.ndarray, *, min_share: float = 0.2, darkest: int = 48) -> np.ndarray:
     """``rgb`` brightened so that its paper is white: the paper is the darkest grey level (at least
     ``darkest``) that covers ``min_share`` of the plan, so a plan drawn on grey paper (some of R3D) looks

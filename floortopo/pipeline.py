@@ -82,7 +82,7 @@ class Pipeline:
         """Map one plan given as a path, an ndarray or a PIL image."""
         from .graph.stairs import mark_stairs
         from .graph.topology import build_map
-        from .imageio import load_image
+        from .imageio import light_paper, load_image
 
         timings = {}
         t0 = time.perf_counter()
@@ -90,23 +90,24 @@ class Pipeline:
         if min(rgb.shape[:2]) < MIN_SIDE:
             raise InvalidImageError(f"image is {rgb.shape[1]}x{rgb.shape[0]} px; a plan needs at least "
                                     f"{MIN_SIDE} px a side")
+        drawn = light_paper(rgb)  # what every stage reads; the result shows the plan as it came
         timings["load"] = time.perf_counter() - t0
         t0 = time.perf_counter()
-        classes = self.segmenter.map_classes(rgb)
+        classes = self.segmenter.map_classes(drawn)
         timings["segment"] = time.perf_counter() - t0
         t0 = time.perf_counter()
-        texts = self.ocr.read(rgb)
+        texts = self.ocr.read(drawn)
         timings["ocr"] = time.perf_counter() - t0
         topo = build_map(classes, texts, self.config.graph)
         timings.update(topo.timings)
         t0 = time.perf_counter()
-        more = self._reread_unnamed(rgb, topo.map) if self.config.ocr_reread else []
+        more = self._reread_unnamed(drawn, topo.map) if self.config.ocr_reread else []
         if more:  # small names the whole-plan pass missed, read again enlarged
             texts = merge_texts(texts, more)
             topo = build_map(classes, texts, self.config.graph)
         timings["ocr_reread"] = time.perf_counter() - t0
-        mark_stairs(topo.map, rgb)  # treads drawn on the floor: stairs, named or not
-        topo.map.scale = self._scale(topo.map, texts, rgb)
+        mark_stairs(topo.map, drawn)  # treads drawn on the floor: stairs, named or not
+        topo.map.scale = self._scale(topo.map, texts, drawn)
         return MapResult(topo.map, classes, texts, rgb, topo.rooms, timings)
 
     def _scale(self, fmap, texts, rgb) -> dict | None:

@@ -77,3 +77,29 @@ def test_level_paper_whitens_grey_paper_and_keeps_white_plans():
     assert np.abs(levelled.astype(int) - plan).mean() < 10  # the plan comes back (its off-white paper now white)
     with pytest.raises(InvalidImageError, match=r"\(H, W, 3\) uint8"):
         level_paper(plan[..., 0])
+
+
+def blueprint(rgb: np.ndarray) -> np.ndarray:
+    """``rgb`` drawn as a blueprint: white strokes on dark blue paper."""
+    ink = 1.0 - rgb.mean(axis=2, keepdims=True) / 255.0
+    paper = np.array([20.0, 60.0, 140.0])
+    return (paper * (1 - ink) + np.array([242.0, 247.0, 255.0]) * ink).clip(0, 255).astype(np.uint8)
+
+
+def test_a_plan_drawn_light_on_dark_paper_is_read_as_its_negative():
+    from floortopo.imageio import light_paper, light_strokes
+    from floortopo.synth import generate_plan
+
+    plan = generate_plan("residential", seed=9600, index=1).image
+    assert light_strokes(plan) < 0.2 and light_paper(plan) is plan
+    assert light_strokes(255 - plan) > 5 and np.array_equal(light_paper(255 - plan), plan)
+    assert light_strokes(blueprint(plan)) > 5
+    with pytest.raises(InvalidImageError, match="uint8 RGB"):
+        light_paper(plan[:, :, 0])
+
+
+def test_dark_grey_paper_with_black_ink_is_left_as_it_is(data_dir):
+    """R3D draws some plans on dark grey paper (its commonest level 87 of 255), with white margins."""
+    from floortopo.imageio import light_strokes
+
+    assert light_strokes(load_image(data_dir / "r3d" / "train" / "42761030.jpg")) < 0.5

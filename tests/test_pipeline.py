@@ -98,3 +98,18 @@ def test_overlay(result, plan):
     pic = result.overlay()
     assert pic.shape == plan.image.shape and pic.dtype == np.uint8
     assert not np.array_equal(pic, plan.image)
+
+
+def test_a_blueprint_is_mapped_like_the_plan_drawn_dark_on_light():
+    """White strokes on dark blue paper: classical read no wall of it (0 spaces), nor unet (4 of 19)."""
+    from floortopo.pipeline import Pipeline
+    from floortopo.synth import generate_plan
+    from test_imageio import blueprint
+
+    plan = generate_plan("hospital", seed=9600, index=0)
+    pipeline = Pipeline.from_config(segmenter="classical", ocr="none")
+    spaces = lambda m: len(m.nodes_of("room")) + len(m.nodes_of("corridor"))  # noqa: E731
+    drawn, printed = pipeline.run(plan.image), pipeline.run(blueprint(plan.image))
+    assert spaces(printed.map) == spaces(drawn.map) == spaces(plan.map)
+    assert len(printed.map.nodes_of("door")) >= len(plan.map.nodes_of("door")) - 1
+    assert np.array_equal(printed.image, blueprint(plan.image))  # the result shows the plan as it came

@@ -34,13 +34,15 @@ class Segmenter:
         return self._checked(image, self._map_segment)
 
     def _checked(self, image, segment, *, upright: bool = True) -> np.ndarray:
-        """``segment`` on the loaded plan, turned upright first where it is drawn at an angle (see
+        """``segment`` on the loaded plan as dark ink on light paper (see
+        :func:`~floortopo.imageio.light_paper`), turned upright first where it is drawn at an angle (see
         :mod:`~floortopo.segment.orientation`; ``upright=False``: a plan known to be upright already)."""
-        from ..imageio import load_image
+        from ..imageio import light_paper, load_image
         from .orientation import segment_upright
 
         rgb = load_image(image)
-        out = segment_upright(rgb, segment) if upright else segment(rgb)
+        drawn = light_paper(rgb)
+        out = segment_upright(drawn, segment) if upright else segment(drawn)
         if out.shape != rgb.shape[:2] or out.dtype != np.uint8:
             raise RuntimeError(f"{self.name} returned {out.dtype} {out.shape} for a {rgb.shape[:2]} image")
         return out
