@@ -106,7 +106,8 @@ def sheet_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
     import cv2
 
     scale = min(1.0, 512 / max(barrier.shape))
-    small = cv2.resize(barrier.astype(np.uint8), None, fx=scale, fy=scale, interpolation=cv2.INTER_NEAREST)
+    # area averages: a one-pixel wall, which nearest pixels would mostly skip, stays
+    small = cv2.resize(barrier.astype(np.float32), None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA) > 0
     groups, buildings = sheet_groups(small)
     if not buildings:
         return enclosing_footprint(barrier, radius)
