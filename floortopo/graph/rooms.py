@@ -106,8 +106,10 @@ def sheet_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
     import cv2
 
     scale = min(1.0, 512 / max(barrier.shape))
-    # area averages: a one-pixel wall, which nearest pixels would mostly skip, stays
-    small = cv2.resize(barrier.astype(np.float32), None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA) > 0
+    # area averages of 0/255: a one-pixel wall, which nearest pixels would mostly skip, stays (uint8, not
+    # float: a 42 MP scan's barrier is 42 MB so, 168 MB as float)
+    small = cv2.resize(barrier.astype(np.uint8) * np.uint8(255), None, fx=scale, fy=scale,
+                       interpolation=cv2.INTER_AREA) > 0
     groups, buildings = sheet_groups(small)
     if not buildings:
         return enclosing_footprint(barrier, radius)

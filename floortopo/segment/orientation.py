@@ -47,9 +47,9 @@ def _darkness(rgb: np.ndarray, size: int) -> np.ndarray:
     on a square canvas big enough to turn it any way without cutting its corners."""
     import cv2
 
-    lum = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY).astype(np.float32)
-    scale = min(1.0, size / max(lum.shape))
-    lum = cv2.resize(lum, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+    scale = min(1.0, size / max(rgb.shape[:2]))
+    small = cv2.resize(rgb, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+    lum = cv2.cvtColor(small, cv2.COLOR_RGB2GRAY).astype(np.float32)
     # clearly darker than the paper: a paper tint, a scan's shading or a margin of another grey weighs nothing
     dark = np.clip(np.percentile(lum, 90) - lum - _PAPER_NOISE, 0, None) / 255.0
     h, w = dark.shape
@@ -79,9 +79,10 @@ def segment_upright(rgb: np.ndarray, segment) -> np.ndarray:
     angle = _angle(small)
     if angle != 0.0:
         return _segment_turned(rgb, segment, angle)
-    paper = _paper(rgb)
+    parts = plan_parts(rgb, small)
+    paper = _paper(rgb) if parts else None
     turned = []
-    for mask, box in plan_parts(rgb, small):
+    for mask, box in parts:
         part_angle = plan_angle(_part(rgb, mask, box, paper))
         if part_angle != 0.0:
             turned.append((mask, box, part_angle))
