@@ -116,8 +116,8 @@ def sheet_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
     # the sheet cut into the cells of the points nearest each building
     _, nearest = cv2.distanceTransformWithLabels((~np.isin(groups, buildings)).astype(np.uint8), cv2.DIST_L2, 3,
                                                  labelType=cv2.DIST_LABEL_CCOMP)
-    cells = cv2.resize(nearest.astype(np.float32), (barrier.shape[1], barrier.shape[0]),
-                       interpolation=cv2.INTER_NEAREST).astype(np.int32)
+    cells = cv2.resize(nearest.astype(np.uint16), (barrier.shape[1], barrier.shape[0]),  # 2 bytes a pixel
+                       interpolation=cv2.INTER_NEAREST)
     footprint = np.zeros(barrier.shape, bool)
     for cell in np.unique(nearest):
         footprint |= enclosing_footprint(barrier & (cells == cell), radius)
