@@ -78,7 +78,7 @@ class AutoSegmenter(Segmenter):
         else:
             self.last_choice = self.pixels
             seg = dict(self._built())[self.pixels]
-        return seg._checked(rgb, seg._segment, upright=False)  # upright already: see _choose
+        return seg._checked(rgb, seg._segment, prepared=True)  # prepared already: see _choose
 
     def _map_segment(self, rgb: np.ndarray) -> np.ndarray:
         return self._choose(rgb)[1]
@@ -88,8 +88,8 @@ class AutoSegmenter(Segmenter):
         from ..graph.topology import build_map, map_features
 
         built = self._built()
-        # ``rgb`` came through this segmenter's own map_classes, so it is upright already
-        outcomes = [seg._checked(rgb, seg._map_segment, upright=False) for _, seg in built]
+        # ``rgb`` came through this segmenter's own _checked: on light paper and upright already
+        outcomes = [seg._checked(rgb, seg._map_segment, prepared=True) for _, seg in built]
         k = kept_candidate([map_features(build_map(classes)) for classes in outcomes], isolated_weight=self.isolated_weight,
                            lumped_weight=self.lumped_weight, margin=self.margin)
         self.last_choice = built[k][0]

@@ -33,16 +33,16 @@ class Segmenter:
         two rooms, a door pixel missed merely costs the door's width)."""
         return self._checked(image, self._map_segment)
 
-    def _checked(self, image, segment, *, upright: bool = True) -> np.ndarray:
+    def _checked(self, image, segment, *, prepared: bool = False) -> np.ndarray:
         """``segment`` on the loaded plan as dark ink on light paper (see
         :func:`~floortopo.imageio.light_paper`), turned upright first where it is drawn at an angle (see
-        :mod:`~floortopo.segment.orientation`; ``upright=False``: a plan known to be upright already)."""
+        :mod:`~floortopo.segment.orientation`); ``prepared``: a plan another segmenter's ``_checked``
+        made so already."""
         from ..imageio import light_paper, load_image
         from .orientation import segment_upright
 
         rgb = load_image(image)
-        drawn = light_paper(rgb)
-        out = segment_upright(drawn, segment) if upright else segment(drawn)
+        out = segment(rgb) if prepared else segment_upright(light_paper(rgb), segment)
         if out.shape != rgb.shape[:2] or out.dtype != np.uint8:
             raise RuntimeError(f"{self.name} returned {out.dtype} {out.shape} for a {rgb.shape[:2]} image")
         return out
