@@ -57,11 +57,12 @@ def test_a_turned_plan_is_segmented_and_mapped_as_well_as_upright(plan):
 
 
 def test_a_network_turns_each_plan_of_a_batch_as_it_turns_one():
+    """...and reads a negative in a batch as its positive, as ``segment`` does."""
     import cv2
 
     plan = generate_plan("residential", seed=9600, index=2)
     small = cv2.resize(plan.image, None, fx=0.5, fy=0.5, interpolation=cv2.INTER_AREA)
-    images = [small, turned(small, 25.0)]
+    images = [small, turned(small, 25.0), 255 - small]
     seg = create_segmenter("unet")
     many = seg.segment_many(images)
     for image, classes in zip(images, many):

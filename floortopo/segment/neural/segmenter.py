@@ -64,12 +64,13 @@ class NeuralSegmenter(Segmenter):
 
     def segment_many(self, images, *, batch: int = 4) -> list[np.ndarray]:
         """Class maps for many plans; tiles from all of them go through the network ``batch`` at a time
-        (a plan drawn at an angle goes alone, turned upright as :meth:`segment` turns it)."""
-        from ...imageio import load_image
+        (each read as :meth:`segment` reads it: on light paper, and a plan drawn at an angle alone,
+        turned upright)."""
+        from ...imageio import light_paper, load_image
         from ..orientation import plan_angle
 
         check_positive(type(self).__name__, batch=batch)
-        rgbs = [load_image(i) for i in images]
+        rgbs = [light_paper(load_image(i)) for i in images]
         upright = [plan_angle(rgb) == 0.0 for rgb in rgbs]
         batched = iter(self._segment_all([rgb for rgb, up in zip(rgbs, upright) if up], batch=int(batch))
                        if any(upright) else [])
