@@ -73,7 +73,7 @@ def _from_pil(img, what: str, max_pixels: int) -> np.ndarray:
     if img.mode in ("RGBA", "LA", "P", "PA"):
         img = img.convert("RGBA")
         arr = np.asarray(img)
-        return _composite_on_white(arr)
+        return _composite(arr)
     return np.ascontiguousarray(np.asarray(img.convert("RGB")))
 
 
@@ -88,7 +88,7 @@ def _from_array(arr: np.ndarray) -> np.ndarray:
     if arr.ndim == 2:
         return _gray_to_rgb(arr)
     if arr.shape[2] == 4:
-        return _composite_on_white(arr)
+        return _composite(arr)
     return np.ascontiguousarray(arr)
 
 
@@ -110,9 +110,21 @@ def _gray_to_rgb(gray: np.ndarray) -> np.ndarray:
     return np.repeat(gray[:, :, None], 3, axis=2)
 
 
-def _composite_on_white(rgba: np.ndarray) -> np.ndarray:
-    """Transparent paper is white paper."""
+#: a drawing on transparent paper whose opaque pixels cover less than this share of it is lines only
+LINE_DRAWING_SHARE = 0.3
+
+
+def _composite(rgba: np.ndarray) -> np.ndarray:
+    """Transparent paper is white paper. A drawing of light lines (a CAD export in a light layer
+    colour, drawn to be seen on a dark screen) is read as its negative: put on black paper and
+    inverted, so its lines come out dark on white (cyan lines put on white would be as light as
+    70 % grey)."""
     alpha = rgba[:, :, 3:4].astype(np.float32) / 255
+    drawn = alpha[:, :, 0] > 0.5
+    if 0 < drawn.mean() < LINE_DRAWING_SHARE:
+        lum = rgba[:, :, :3][drawn].astype(np.float32) @ np.float32([0.299, 0.587, 0.114])
+        if lum.mean() > 160:
+            return (255 - (rgba[:, :, :3].astype(np.float32) * alpha).round()).astype(np.uint8)
     rgb = rgba[:, :, :3].astype(np.float32) * alpha + 255 * (1 - alpha)
     return rgb.round().astype(np.uint8)
 

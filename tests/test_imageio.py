@@ -25,6 +25,31 @@ def test_transparent_paper_is_white():
     assert (load_image(rgba) == 255).all()
 
 
+def _drawing_on_transparent(colour) -> np.ndarray:
+    rgba = np.zeros((60, 80, 4), np.uint8)
+    rgba[10:50, 10:12] = rgba[10:12, 10:70] = (*colour, 255)  # two wall lines
+    return rgba
+
+
+def test_light_lines_on_transparent_paper_come_out_dark_on_white(tmp_path):
+    """A CAD export in a light layer colour (cyan, as MLSTRUCT-FP's plans) on transparent paper: put on
+    white its lines would be as light as 70 % grey; read as its negative they are dark on white."""
+    Image.fromarray(_drawing_on_transparent((0, 255, 255))).save(tmp_path / "cyan.png")
+    out = load_image(tmp_path / "cyan.png")
+    lum = out.astype(float) @ [0.299, 0.587, 0.114]
+    assert lum[30, 10] < 90 and lum[10, 40] < 90 and (out[30:40, 30:60] == 255).all()
+
+
+def test_dark_lines_and_filled_drawings_on_transparent_paper_go_on_white():
+    dark = load_image(_drawing_on_transparent((0, 0, 0)))
+    assert (dark[30, 10] == 0).all() and (dark[30:40, 30:60] == 255).all()
+    filled = np.zeros((60, 80, 4), np.uint8)
+    filled[5:55, 5:75] = (250, 250, 250, 255)  # white rooms over most of the sheet, black walls
+    filled[5:55, 40:42] = (0, 0, 0, 255)
+    out = load_image(filled)
+    assert (out[0, 0] == 255).all() and (out[30, 40] == 0).all() and (out[30, 20] == 250).all()
+
+
 def test_arrays_and_pil_accepted():
     assert load_image(np.ones((3, 4), bool)).shape == (3, 4, 3)
     assert load_image(np.full((3, 4, 3), 0.5)).max() == 128
