@@ -399,6 +399,23 @@ def test_segmenter_works_at_its_max_side_and_answers_at_full_size(tmp_path):
     assert out.shape == (100, 200) and seen == [(32, 64, 3)]
 
 
+def test_segmenter_brings_small_plans_up_to_its_map_min_side(tmp_path):
+    """For maps, a plan smaller than the network's working resolution (most of R3D is 600 px a side) is
+    brought up to ``map_min_side`` before the network; the class map comes back at the plan's own size.
+    Pixels (``segment``) are read at the plan's own size."""
+    model = create_model("unet", base=4, depth=3).eval()
+    wio.save(model, tmp_path, name="unet", extra={"map_min_side": 128, "max_side": 512})
+    seg = create_segmenter("unet", weights=str(tmp_path), runtime="torch")
+    seen = []
+    real = seg._predict_all
+    seg._predict_all = lambda rgbs, batch, flips: seen.extend(r.shape for r in rgbs) or real(rgbs, batch, flips=flips)
+    small = seg.map_classes(np.full((50, 100, 3), 255, np.uint8))
+    large = seg.map_classes(np.full((150, 300, 3), 255, np.uint8))
+    pixels = seg.segment(np.full((50, 100, 3), 255, np.uint8))
+    assert small.shape == pixels.shape == (50, 100) and large.shape == (150, 300)
+    assert seen == [(64, 128, 3), (150, 300, 3), (50, 100, 3)]
+
+
 def test_turned_crops_keep_the_mask_on_the_drawing():
     """A crop turned by a random angle turns its truth with it: wall pixels stay on dark ink."""
     from dataclasses import replace

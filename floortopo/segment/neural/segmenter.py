@@ -89,13 +89,14 @@ class NeuralSegmenter(Segmenter):
         if config.get("input_mode") == "resize512":
             small = [cv2.resize(rgb, (512, 512), interpolation=cv2.INTER_AREA) for rgb in rgbs]
         else:
-            side = config.get("max_side")  # the working resolution the network was trained at
-            small = [_within(rgb, side) if side else rgb for rgb in rgbs]
+            low = config.get("map_min_side") if for_map else None  # pixels lose more than maps gain
+            small = [_working_size(rgb, low, config.get("max_side")) for rgb in rgbs]
         out = []
         for rgb, probs in zip(rgbs, self._predict_all(small, batch, flips=self._flips(for_map))):
             h, w = rgb.shape[:2]
             if probs.shape[1:] != (h, w):
-                probs = np.stack([cv2.resize(p, (w, h), interpolation=cv2.INTER_LINEAR) for p in probs])
+                shrink = cv2.INTER_AREA if probs.shape[1] > h else cv2.INTER_LINEAR
+                probs = np.stack([cv2.resize(p, (w, h), interpolation=shrink) for p in probs])
             out.append(self._decide(probs, "map_bias" if for_map else "class_bias"))
         return out
 
@@ -193,15 +194,20 @@ class NeuralSegmenter(Segmenter):
         return self._session.run(None, {"image": batch})[0]
 
 
-def _within(rgb: np.ndarray, side: int) -> np.ndarray:
-    """``rgb`` brought down (area interpolation) until its longer side is at most ``side``."""
+def _working_size(rgb: np.ndarray, min_side: int | None, max_side: int | None) -> np.ndarray:
+    """``rgb`` resized so that its longer side lies within ``min_side`` and ``max_side`` (either may be
+    None; config.json's ``max_side``, the working resolution the network was trained at, and for maps its
+    ``map_min_side``): brought down with area interpolation, brought up with cubic."""
     import cv2
 
-    f = side / max(rgb.shape[:2])
-    if f >= 1:
+    long = max(rgb.shape[:2])
+    f = min(1.0, max_side / long) if max_side else 1.0
+    if min_side and long < min_side:
+        f = min_side / long
+    if f == 1.0:
         return rgb
-    return cv2.resize(rgb, (max(1, round(rgb.shape[1] * f)), max(1, round(rgb.shape[0] * f))),
-                      interpolation=cv2.INTER_AREA)
+    size = (max(1, round(rgb.shape[1] * f)), max(1, round(rgb.shape[0] * f)))
+    return cv2.resize(rgb, size, interpolation=cv2.INTER_AREA if f < 1 else cv2.INTER_CUBIC)
 
 
 def log_probs(probs: np.ndarray) -> np.ndarray:
