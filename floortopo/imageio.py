@@ -110,8 +110,10 @@ def _gray_to_rgb(gray: np.ndarray) -> np.ndarray:
     return np.repeat(gray[:, :, None], 3, axis=2)
 
 
-#: a drawing on transparent paper whose opaque pixels cover less than this share of it is lines only
+#: a drawing on transparent paper whose opaque pixels cover less than this share of it is lines only...
 LINE_DRAWING_SHARE = 0.3
+#: ...and light lines where their mean grey level is above this (cyan is 179, mid grey 128)
+LIGHT_LINES = 160
 
 
 def _composite(rgba: np.ndarray) -> np.ndarray:
@@ -123,7 +125,7 @@ def _composite(rgba: np.ndarray) -> np.ndarray:
     drawn = alpha[:, :, 0] > 0.5
     if 0 < drawn.mean() < LINE_DRAWING_SHARE:
         lum = rgba[:, :, :3][drawn].astype(np.float32) @ np.float32([0.299, 0.587, 0.114])
-        if lum.mean() > 160:
+        if lum.mean() > LIGHT_LINES:
             return (255 - (rgba[:, :, :3].astype(np.float32) * alpha).round()).astype(np.uint8)
     rgb = rgba[:, :, :3].astype(np.float32) * alpha + 255 * (1 - alpha)
     return rgb.round().astype(np.uint8)
