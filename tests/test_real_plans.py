@@ -95,3 +95,22 @@ def test_a_public_building_keeps_its_halls_and_rooms_apart(data_dir, default_pip
     assert 0 not in spaces.values() and len(set(spaces.values())) == len(names), spaces
     areas = np.bincount(result.rooms.ravel())[1:]
     assert areas.max() < 0.5 * areas.sum()
+
+
+def test_a_cad_export_in_light_lines_on_transparent_paper_reads_dark_on_white(data_dir):
+    """MLSTRUCT-FP's office plans are cyan lines on transparent paper (a palette PNG). Put on white they
+    were as light as 70 % grey (at the network's working size of the whole 65 MP sheet, a fifth of a pixel
+    wide: it saw no wall); they are read as their negative, dark lines on white."""
+    from PIL import Image
+
+    from floortopo.segment import create_segmenter
+
+    path = data_dir / "real-dev" / "mlstruct-fp" / "2cb0cff60c42d1df4f4607b2ccb7570b0464f29e.png"
+    with Image.open(path) as sheet:
+        corner = sheet.crop((2600, 600, 3600, 1600))  # the building's north-west corner, 1000 px a side
+        corner.load()
+    rgb = load_image(corner)
+    lum = rgb.astype(np.float32) @ np.float32([0.299, 0.587, 0.114])
+    assert np.median(lum) == 255 and 0.001 < (lum < 100).mean() < 0.05
+    walls = create_segmenter("unet").segment(rgb) == 1  # the outer wall: two lines 30 px apart
+    assert walls.mean() > 0.03  # 0.038; put on white, 0.026
