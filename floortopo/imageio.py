@@ -122,13 +122,13 @@ def _composite(rgba: np.ndarray) -> np.ndarray:
     inverted, so its lines come out dark on white (cyan lines put on white would be as light as
     70 % grey)."""
     alpha = rgba[:, :, 3:4].astype(np.float32) / 255
+    ink = rgba[:, :, :3].astype(np.float32) * alpha  # the drawing on black paper
     drawn = alpha[:, :, 0] > 0.5
     if 0 < drawn.mean() < LINE_DRAWING_SHARE:
         lum = rgba[:, :, :3][drawn].astype(np.float32) @ np.float32([0.299, 0.587, 0.114])
         if lum.mean() > LIGHT_LINES:
-            return (255 - (rgba[:, :, :3].astype(np.float32) * alpha).round()).astype(np.uint8)
-    rgb = rgba[:, :, :3].astype(np.float32) * alpha + 255 * (1 - alpha)
-    return rgb.round().astype(np.uint8)
+            return (255 - ink).round().astype(np.uint8)
+    return (ink + 255 * (1 - alpha)).round().astype(np.uint8)
 
 
 def light_paper(rgb: np.ndarray) -> np.ndarray:
