@@ -102,6 +102,26 @@ def test_cvcfp_door_gap_of_a_drawn_sector():
     assert xs.min() == 120 and xs.max() == 159 and ys.min() == 100 and ys.max() == 109
 
 
+def test_cvcfp_door_gap_in_a_wall_thicker_than_the_limit():
+    """A garden door in a 30 px exterior wall is found with a 20 px depth limit (its jambs are wall
+    ends as deep as the gap); a closet between two thin walls, 60 px deep, is not closed over."""
+    from floortopo.datasets.cvcfp import door_gap
+
+    theta = np.linspace(0, np.pi / 2, 12)
+    barrier = np.zeros((240, 300), bool)
+    barrier[100:130, 20:120] = True
+    barrier[100:130, 160:280] = True
+    sector = np.vstack([[120, 130], np.c_[120 + 40 * np.cos(theta), 130 + 40 * np.sin(theta)]])
+    ys, xs = np.nonzero(door_gap(barrier, sector, max_depth=20))
+    assert xs.min() == 120 and xs.max() == 159 and ys.min() == 100 and ys.max() == 129
+
+    closet = np.zeros((240, 300), bool)
+    closet[40:100, 100:106] = True  # two thin walls 40 px apart, 60 px long: a closet's sides
+    closet[40:100, 146:152] = True
+    sector = np.vstack([[106, 100], np.c_[106 + 40 * np.cos(theta), 100 + 40 * np.sin(theta)]])
+    assert not door_gap(closet, sector, max_depth=20).any()
+
+
 def test_cvcfp_rooms_grow_to_their_walls():
     from floortopo.datasets.cvcfp import grow_rooms
 

@@ -159,7 +159,9 @@ def door_gap(barrier: np.ndarray, sector: np.ndarray, *, max_depth: float) -> np
     """(H, W) bool: the opening in ``barrier`` (walls and windows) that a door's swing ``sector``
     stands in — the barrier closed along rows and along columns over the sector's size, in a window
     around the sector, kept in the pieces that touch the sector and are at most ``max_depth`` px
-    deep across the wall line (deeper pieces are a small room between two walls, closed over)."""
+    deep across the wall line (deeper pieces are a small room between two walls, closed over), or
+    deeper where a jamb is a wall end as deep as the piece: a garden door in an exterior wall three
+    times as thick as the plan's partitions. A small room's ends are the sides of long walls."""
     import cv2
 
     h, w = barrier.shape
@@ -181,7 +183,9 @@ def door_gap(barrier: np.ndarray, sector: np.ndarray, *, max_depth: float) -> np
         closed = cv2.morphologyEx(crop, cv2.MORPH_CLOSE, kernel) & (1 - crop)
         n, labels, stats, _ = cv2.connectedComponentsWithStats(closed, connectivity=4)
         depth = stats[:, cv2.CC_STAT_HEIGHT if axis == 0 else cv2.CC_STAT_WIDTH]
-        touching = [k for k in np.unique(labels[(near > 0) & (labels > 0)]) if depth[k] <= max_depth]
+        touching = [k for k in np.unique(labels[(near > 0) & (labels > 0)])
+                    if depth[k] <= max_depth or _ends_in_jamb(crop if axis == 0 else crop.T,
+                                                              stats[k] if axis == 0 else stats[k][[1, 0, 3, 2, 4]])]
         piece = np.isin(labels, touching) & (labels > 0)
         # of the two directions, the gap is the one with more of its band beside the sector
         score = int((piece & (near > 0)).sum())
@@ -190,3 +194,18 @@ def door_gap(barrier: np.ndarray, sector: np.ndarray, *, max_depth: float) -> np
     if best is not None:
         out[ay0:ay1, ax0:ax1] = best[1]
     return out
+
+
+def _ends_in_jamb(barrier: np.ndarray, stat) -> bool:
+    """Whether a gap piece closed along rows (``stat``: x, y, width, height, area) ends, at either
+    side, in a wall end as deep as the piece: barrier across its rows that runs on along them at
+    least the piece's depth (a small room closed over ends at the sides of walls thinner than it)."""
+    x, y, w, h, _ = (int(v) for v in stat)
+    rows = barrier[y:y + h] > 0
+    for side in (rows[:, max(0, x - h):x][:, ::-1], rows[:, x + w:x + w + h]):
+        if side.shape[1] < h:
+            continue
+        runs = np.where(side.all(axis=1), h, np.argmin(side, axis=1))  # barrier run from the end, per row
+        if np.median(runs) >= h:
+            return True
+    return False
