@@ -66,6 +66,11 @@ class GraphOptions:
     # FP 46.6 -> 45.0 %, door FP 126 -> 119 % (a car's pieces and doors in its garage), one room of
     # 190 fewer; R3D train and synthetic unchanged (0.35 and 0.5 the same)
     island_share: float = 0.2
+    # a "door" narrower than this share of the plan's median door is a crack the network left in a
+    # wall, not a way through. Tuning sets (auto maps, door FP, recall unchanged on each): R3D train's
+    # last 18 21.5 -> 19.0 %, 10 CVC-FP training-family plans 117 -> 96 %, synthetic 1.7 % either way;
+    # 0.4 and 0.5 (unet maps) cost a true door on R3D and on CVC-FP
+    min_door_share: float = 0.3
     min_elongation: float = 4.0  # corridor shape rule
     min_doors: int = 3
     corner_angle: float = 40.0  # degrees of turn that make a corridor corner
@@ -114,6 +119,7 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
         labels[np.isin(labels, list(specks))] = 0
         regions = [r for r in regions if r.label not in specks]
         doors = find_doors(masks.door_parts, masks.window_parts, labels, outside)
+    doors = _without_cracks(doors, options.min_door_share)
     doors += _passages(cuts, doors)
     for d in doors:
         if d.kind == "stray":  # free space again, so a corridor's skeleton runs on through it
@@ -181,6 +187,15 @@ def _drop_margins(masks, labels, regions, footprint, options):
     footprint = footprint & ~np.isin(labels, list(margins))
     labels[~footprint] = 0
     return footprint, [r for r in regions if r.label not in margins]
+
+
+def _without_cracks(doors, share: float) -> list:
+    """``doors`` less the doors narrower than ``share`` of their median width: no one walks through."""
+    widths = [d.width for d in doors if d.kind == "door"]
+    if share <= 0 or not widths:
+        return doors
+    least = share * float(np.median(widths))
+    return [d for d in doors if d.kind != "door" or d.width >= least]
 
 
 def _passages(cuts, doors) -> list:
