@@ -87,20 +87,24 @@ def test_a_door_speck_seals_its_wall_gap_instead_of_leaking():
     assert len(regions) == 2 and labels[42, 50] != labels[42, 150]
 
 
-def test_a_door_crack_far_narrower_than_the_plans_doors_is_no_door():
-    """Four rooms in a row joined by three 25 px doors; a 6 px "door" in the first partition (a crack
-    the network left in the wall) is no second way between its rooms."""
-    m = np.zeros((120, 380), np.uint8)
-    m[10:14, 10:370] = WALL
-    m[106:110, 10:370] = WALL
-    for x in (10, 98, 186, 274, 366):
+def test_a_door_crack_far_narrower_than_the_plans_doors_is_no_door_unless_it_is_the_only_way_in():
+    """Five rooms in a row joined by three 25 px doors and, into the last, a 6 px one; a second 6 px
+    "door" in the first partition (a crack the network left in the wall) is no second way between
+    its rooms, but the last room's narrow door is its only way in and stays."""
+    m = np.zeros((120, 470), np.uint8)
+    m[10:14, 10:460] = WALL
+    m[106:110, 10:460] = WALL
+    for x in (10, 98, 186, 274, 362, 456):
         m[10:110, x:x + 4] = WALL
     for x in (98, 186, 274):
         m[50:75, x:x + 4] = DOOR
+    m[60:66, 362:366] = DOOR
     m[20:26, 98:102] = DOOR
-    doors = build_map(m).map.nodes_of("door")
-    assert len(doors) == 3 and all(d["width"] >= 20 for d in doors)
-    assert len(build_map(m, options=GraphOptions(min_door_share=0)).map.nodes_of("door")) == 4
+    built = build_map(m)
+    doors = built.map.nodes_of("door")
+    assert len(doors) == 4 and sorted(d["width"] for d in doors)[0] < 10
+    assert built.rooms[63, 300] != built.rooms[63, 400]  # the last room is no part of the one before
+    assert len(build_map(m, options=GraphOptions(min_door_share=0)).map.nodes_of("door")) == 5
 
 
 def test_furniture_drawn_closed_is_not_a_room_but_a_doorless_closet_by_the_outer_wall_is():
