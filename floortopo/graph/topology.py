@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import time
-from collections import Counter
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -68,7 +67,7 @@ class GraphOptions:
     # 190 fewer; R3D train and synthetic unchanged (0.35 and 0.5 the same)
     island_share: float = 0.2
     # a "door" narrower than this share of the plan's median door is a crack the network left in a
-    # wall, not a way through, unless it is a room's only way in (see _without_cracks). Tuning sets
+    # wall, not a way through, unless no other door joins its rooms (see _without_cracks). Tuning sets
     # (auto maps, door FP, recall unchanged on each): R3D train's last 18 21.5 -> 19.0 %, 10 CVC-FP
     # training-family plans 117 -> 100 % (96 % dropping every crack), synthetic 1.7 % either way;
     # 0.4 and 0.5 (unet maps) cost a true door on R3D and on CVC-FP
@@ -193,16 +192,20 @@ def _drop_margins(masks, labels, regions, footprint, options):
 
 def _without_cracks(doors, share: float) -> list:
     """``doors`` less the doors narrower than ``share`` of their median width (no one walks through)
-    whose rooms each have another way in: a narrow door that is a room's only way in is a door the
-    network found only part of, and dropping it would cut the room off."""
+    whose two rooms the other ways in and out join anyway: a narrow door that is the only way
+    between two parts of the plan is a door the network found only part of, and dropping it would
+    cut them apart."""
+    import networkx as nx
+
     widths = [d.width for d in doors if d.kind == "door"]
     if share <= 0 or not widths:
         return doors
     least = share * float(np.median(widths))
-    cracks = [i for i, d in enumerate(doors) if d.kind == "door" and d.width < least]
-    ways = Counter(r for i, d in enumerate(doors) if i not in cracks and d.kind != "stray" and d.type != "window"
-                   for r in d.rooms)
-    return [d for i, d in enumerate(doors) if i not in cracks or not all(ways[r] for r in d.rooms)]
+    cracks = {i for i, d in enumerate(doors) if d.kind == "door" and d.width < least}
+    ways = nx.Graph([d.rooms for i, d in enumerate(doors) if i not in cracks and d.kind == "door"])
+    return [d for i, d in enumerate(doors)
+            if i not in cracks or not (ways.has_node(d.rooms[0]) and ways.has_node(d.rooms[1])
+                                       and nx.has_path(ways, d.rooms[0], d.rooms[1]))]
 
 
 def _passages(cuts, doors) -> list:
