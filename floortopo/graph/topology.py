@@ -192,7 +192,7 @@ def _drop_margins(masks, labels, regions, footprint, options):
 
 def _without_cracks(doors, share: float) -> list:
     """``doors`` less the doors narrower than ``share`` of their median width (no one walks through)
-    whose two rooms the other ways in and out join anyway: a narrow door that is the only way
+    whose two rooms a chain of the other doors joins anyway: a narrow door that is the only way
     between two parts of the plan is a door the network found only part of, and dropping it would
     cut them apart."""
     import networkx as nx
@@ -203,9 +203,11 @@ def _without_cracks(doors, share: float) -> list:
     least = share * float(np.median(widths))
     cracks = {i for i, d in enumerate(doors) if d.kind == "door" and d.width < least}
     ways = nx.Graph([d.rooms for i, d in enumerate(doors) if i not in cracks and d.kind == "door"])
-    return [d for i, d in enumerate(doors)
-            if i not in cracks or not (ways.has_node(d.rooms[0]) and ways.has_node(d.rooms[1])
-                                       and nx.has_path(ways, d.rooms[0], d.rooms[1]))]
+
+    def joined(a, b) -> bool:
+        return ways.has_node(a) and ways.has_node(b) and nx.has_path(ways, a, b)
+
+    return [d for i, d in enumerate(doors) if i not in cracks or not joined(*d.rooms)]
 
 
 def _passages(cuts, doors) -> list:
