@@ -182,10 +182,11 @@ def door_gap(barrier: np.ndarray, sector: np.ndarray, *, max_depth: float) -> np
     for axis, kernel in ((0, np.ones((1, length), np.uint8)), (1, np.ones((length, 1), np.uint8))):
         closed = cv2.morphologyEx(crop, cv2.MORPH_CLOSE, kernel) & (1 - crop)
         n, labels, stats, _ = cv2.connectedComponentsWithStats(closed, connectivity=4)
-        depth = stats[:, cv2.CC_STAT_HEIGHT if axis == 0 else cv2.CC_STAT_WIDTH]
+        # the pieces as if closed along rows: across columns, read the crop and its stats transposed
+        rows, row_stats = (crop, stats) if axis == 0 else (crop.T, stats[:, [1, 0, 3, 2, 4]])
+        depth = row_stats[:, cv2.CC_STAT_HEIGHT]
         touching = [k for k in np.unique(labels[(near > 0) & (labels > 0)])
-                    if depth[k] <= max_depth or _ends_in_jamb(crop if axis == 0 else crop.T,
-                                                              stats[k] if axis == 0 else stats[k][[1, 0, 3, 2, 4]])]
+                    if depth[k] <= max_depth or _ends_in_jamb(rows, row_stats[k])]
         piece = np.isin(labels, touching) & (labels > 0)
         # of the two directions, the gap is the one with more of its band beside the sector
         score = int((piece & (near > 0)).sum())
