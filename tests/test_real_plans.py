@@ -18,14 +18,14 @@ def default_pipeline():
     return Pipeline.from_config("default", ocr="none")
 
 
-@pytest.mark.parametrize("image, at_least, precision", [("Map_Empty.png", 11, 0.9), ("Map.png", 8, 0.8)])
+@pytest.mark.parametrize("image, at_least, precision", [("Map_Empty.png", 11, 0.9), ("Map.png", 9, 0.8)])
 def test_occupancy_map_of_a_real_office_floor(data_dir, default_pipeline, image, at_least, precision):
     """SIMP lab floor (an occupancy map, with and without furniture): rooms matched to its room
     segmentation at IoU >= 0.5, and hardly a room that is not one (with furniture, the room whose
     desks stand closest splits at the gaps between them: 10 of 12 found, 2 false, where it was 9
     and 1 before spaces were split at necks; 11 and 1 since the network reads plans under 800 px
     brought up to that size; 8 and 2 with the network trained 8000 steps more, which gained 5 points
-    of rooms on R3D test: this plan's floor was lowered to 8 for it, see unet's config.json)."""
+    of rooms on R3D test, see unet's config.json; 10 and 2 since door cracks are no doors)."""
     folder = data_dir / "real-dev" / "simp-lab-floor"
     truth = load_image(folder / "roomseg.png")[:, :, 0].astype(np.int32)
     result = default_pipeline.run(load_image(folder / image))
