@@ -416,6 +416,24 @@ def test_segmenter_brings_small_plans_up_to_its_map_min_side(tmp_path):
     assert seen == [(64, 128, 3), (150, 300, 3), (50, 100, 3)]
 
 
+def test_map_max_side_brings_large_plans_down_for_maps_only(tmp_path):
+    """``map_max_side`` brings a plan larger than it down for maps, not for pixels; plans within it are
+    read as without it, and the map key says so (auto makes such a map once)."""
+    model = create_model("unet", base=4, depth=3).eval()
+    wio.save(model, tmp_path, name="unet", extra={"max_side": 512})
+    plain = create_segmenter("unet", weights=str(tmp_path), runtime="torch")
+    coarse = create_segmenter("unet", weights=str(tmp_path), runtime="torch", map_max_side=128)
+    seen = []
+    real = coarse._predict_all
+    coarse._predict_all = lambda rgbs, batch, flips: seen.extend(r.shape for r in rgbs) or real(rgbs, batch, flips=flips)
+    large, small = np.full((150, 300, 3), 255, np.uint8), np.full((50, 100, 3), 255, np.uint8)
+    assert coarse.map_classes(large).shape == (150, 300) and coarse.segment(large).shape == (150, 300)
+    assert seen == [(64, 128, 3), (150, 300, 3)]
+    assert coarse.map_key(small) == plain.map_key(small) and coarse.map_key(large) != plain.map_key(large)
+    with pytest.raises(ConfigError, match="map_max_side"):
+        create_segmenter("unet", weights=str(tmp_path), map_max_side=0).map_classes(small)
+
+
 def test_turned_crops_keep_the_mask_on_the_drawing():
     """A crop turned by a random angle turns its truth with it: wall pixels stay on dark ink."""
     from dataclasses import replace

@@ -346,6 +346,28 @@ def test_auto_keeps_the_map_that_holds_together():
         AutoSegmenter(candidates=(oracle,), margin=-1, pixels=None).map_classes(plan.image)
 
 
+def test_auto_makes_a_map_that_two_candidates_share_once_and_names_configured_candidates():
+    """Candidates whose map keys agree on a plan share one map (made once); a ``(name, params)``
+    candidate is built with those parameters and named after them; a malformed one is an error."""
+    from floortopo.segment.auto import AutoSegmenter
+
+    plan = generate_plan("hospital", seed=4700, index=0)
+    calls = []
+    first, second = fixed_segmenter("first", plan.mask), fixed_segmenter("second", plan.mask)
+    for seg in (first, second):
+        seg.map_key = lambda rgb: "same"
+        seg._map_segment = lambda rgb, seg=seg: calls.append(seg.name) or plan.mask.copy()
+    auto = AutoSegmenter(candidates=(first, second), pixels=None)
+    assert np.array_equal(auto.map_classes(plan.image), plan.mask) and calls == ["first"]
+    assert auto.last_choice == "first"
+    built = AutoSegmenter(candidates=("classical", ("unet", {"map_max_side": 900})), pixels="unet(map_max_side=900)")
+    (_, classical), (label, unet) = built._built()
+    assert classical.name == "classical" and label == "unet(map_max_side=900)" and unet.map_max_side == 900
+    for bad in (("unet", 900), ("auto",), (("unet", {}, 1),), ()):
+        with pytest.raises(ConfigError, match="candidates"):
+            AutoSegmenter(candidates=bad, pixels=None).map_classes(plan.image)
+
+
 def test_auto_returns_the_pixels_candidates_pixels_whichever_map_it_keeps():
     """``segment`` gives the ``pixels`` candidate's class map even where another candidate's map is
     kept (the network's pixels beat classical's on every tuning set); a name that is not a candidate

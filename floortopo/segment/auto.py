@@ -26,8 +26,10 @@ from .base import Segmenter
 class AutoSegmenter(Segmenter):
     """Parameters
     ----------
-    candidates : tuple of str or Segmenter
-        Segmenter names (or segmenters), in order of preference.
+    candidates : tuple
+        In order of preference, each a segmenter's name, a ``(name, params)`` pair (named
+        ``name(key=value, ...)`` in ``last_choice``) or a segmenter. Candidates that would make the
+        same map of a plan (:meth:`~floortopo.segment.base.Segmenter.map_key`) make it once.
     margin : float
         A later candidate's score must exceed the best earlier one's by ``margin`` times its size.
     isolated_weight : float
@@ -40,9 +42,9 @@ class AutoSegmenter(Segmenter):
     """
 
     name = "auto"
-    description = "Runs classical and unet and keeps the map that holds together best; pixels are unet's."
+    description = "Runs classical and unet (on large plans unet at two sizes) and keeps the map that holds together best; pixels are unet's."
 
-    def __init__(self, *, candidates: tuple = ("classical", "unet"), margin: float = 0.1, isolated_weight: float = 0.5,
+    def __init__(self, *, candidates: tuple = ("classical", "unet", ("unet", {"map_max_side": 1300})), margin: float = 0.1, isolated_weight: float = 0.5,
                  lumped_weight: float = 1.0, pixels: str | None = "unet"):
         self.candidates = candidates
         self.margin = margin
@@ -53,18 +55,15 @@ class AutoSegmenter(Segmenter):
         self.last_choice = None  # the name of the candidate the last plan's pixels or map came from
 
     def _built(self) -> list:
-        from . import create_segmenter
-
-        if not isinstance(self.candidates, (list, tuple)) or not self.candidates or \
-                not all((isinstance(c, str) and c != "auto") or isinstance(c, Segmenter) for c in self.candidates):
-            raise ConfigError(f"The 'candidates' parameter of AutoSegmenter must be a list of segmenter names "
-                              f"(not 'auto') or segmenters. Got {self.candidates!r} instead.")
+        if not isinstance(self.candidates, (list, tuple)) or not self.candidates:
+            raise ConfigError(f"The 'candidates' parameter of AutoSegmenter must be a non-empty list of segmenters. "
+                              f"Got {self.candidates!r} instead.")
         for key in ("margin", "isolated_weight", "lumped_weight"):
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0:
                 raise ConfigError(f"The '{key}' parameter of AutoSegmenter must be a number >= 0. Got {value!r} instead.")
         if self._segmenters is None:
-            self._segmenters = [(c, create_segmenter(c)) if isinstance(c, str) else (c.name, c) for c in self.candidates]
+            self._segmenters = [_candidate(c) for c in self.candidates]
         names = [name for name, _ in self._segmenters]
         if self.pixels is not None and self.pixels not in names:
             raise ConfigError(f"The 'pixels' parameter of AutoSegmenter must be None or one of the candidates' names "
@@ -88,12 +87,35 @@ class AutoSegmenter(Segmenter):
         from ..graph.topology import build_map, map_features
 
         built = self._built()
-        # ``rgb`` came through this segmenter's own _checked: on light paper and upright already
-        outcomes = [seg._checked(rgb, seg._map_segment, prepared=True) for _, seg in built]
-        k = kept_candidate([map_features(build_map(classes)) for classes in outcomes], isolated_weight=self.isolated_weight,
+        made = {}  # map_key -> (class map, its features): candidates that make the same map make it once
+        outcomes = []
+        for i, (_, seg) in enumerate(built):
+            key = seg.map_key(rgb)
+            key = i if key is None else key
+            if key not in made:
+                # ``rgb`` came through this segmenter's own _checked: on light paper and upright already
+                classes = seg._checked(rgb, seg._map_segment, prepared=True)
+                made[key] = classes, map_features(build_map(classes))
+            outcomes.append(made[key])
+        k = kept_candidate([features for _, features in outcomes], isolated_weight=self.isolated_weight,
                            lumped_weight=self.lumped_weight, margin=self.margin)
         self.last_choice = built[k][0]
-        return k, outcomes[k]
+        return k, outcomes[k][0]
+
+
+def _candidate(spec) -> tuple:
+    """(name, segmenter) of one of ``candidates``: a name, a ``(name, params)`` pair or a segmenter."""
+    from . import create_segmenter
+
+    if isinstance(spec, Segmenter):
+        return spec.name, spec
+    name, params = (spec, {}) if isinstance(spec, str) else \
+        tuple(spec) if isinstance(spec, (list, tuple)) and len(spec) == 2 else (None, None)
+    if not isinstance(name, str) or name == "auto" or not isinstance(params, dict):
+        raise ConfigError(f"Each of AutoSegmenter's 'candidates' must be a segmenter's name (not 'auto'), a "
+                          f"(name, params) pair or a segmenter. Got {spec!r} instead.")
+    label = f"{name}({', '.join(f'{k}={v!r}' for k, v in params.items())})" if params else name
+    return label, create_segmenter(name, **params)
 
 
 def kept_candidate(features, *, isolated_weight: float, lumped_weight: float, margin: float) -> int:

@@ -57,6 +57,11 @@ class Segmenter:
     def _map_segment(self, rgb: np.ndarray) -> np.ndarray:
         return self._segment(rgb)
 
+    def map_key(self, rgb: np.ndarray):
+        """A hashable that two segmenters share only where they make the same map of ``rgb`` (so one
+        map serves both), or None: none shared."""
+        return None
+
     @classmethod
     def param_names(cls) -> list[str]:
         sig = inspect.signature(cls.__init__)

@@ -32,17 +32,22 @@ class NeuralSegmenter(Segmenter):
         Test-time augmentation: each tile also runs mirrored left-right (2) and upside down (4), and
         the probabilities are averaged; costs that many times the time. Defaults to the weights' own
         (``flips`` in config.json, and for maps ``map_flips`` where they have one), else 1.
+    map_max_side : int, optional
+        For maps (:meth:`map_classes`), plans whose longer side exceeds this are brought down to it
+        before the network; default the weights' ``max_side``, the resolution they were trained at.
+        Pixels (:meth:`segment`) keep the weights' own.
     """
 
     model_name = ""
 
     def __init__(self, *, weights=None, runtime: str = "auto", tile: int | None = None, overlap: int = 64,
-                 flips: int | None = None):
+                 flips: int | None = None, map_max_side: int | None = None):
         self.weights = weights
         self.runtime = runtime
         self.tile = tile
         self.overlap = overlap
         self.flips = flips
+        self.map_max_side = map_max_side
         self._model = self._config = self._session = None
 
     def _load(self):
@@ -89,22 +94,37 @@ class NeuralSegmenter(Segmenter):
         if config.get("input_mode") == "resize512":
             small = [cv2.resize(rgb, (512, 512), interpolation=cv2.INTER_AREA) for rgb in rgbs]
         else:
-            low = config.get("map_min_side") if for_map else None  # pixels lose more than maps gain
-            small = [_working_size(rgb, low, config.get("max_side")) for rgb in rgbs]
+            small = [_working_size(rgb, *self._side_limits(for_map)) for rgb in rgbs]
         out = []
         for rgb, probs in zip(rgbs, self._predict_all(small, batch, flips=self._flips(for_map))):
             h, w = rgb.shape[:2]
             if probs.shape[1:] != (h, w):
-                shrink = cv2.INTER_AREA if probs.shape[1] > h else cv2.INTER_LINEAR
-                probs = np.stack([cv2.resize(p, (w, h), interpolation=shrink) for p in probs])
+                probs = _resized(probs, h, w)
             out.append(self._decide(probs, "map_bias" if for_map else "class_bias"))
         return out
+
+    def _side_limits(self, for_map: bool) -> tuple:
+        """(min_side, max_side) a plan's longer side is brought within before the network: for
+        maps the weights' ``map_min_side`` (pixels lose more than maps gain) and ``map_max_side``."""
+        config = self._load()[1]
+        if not for_map:
+            return None, config.get("max_side")
+        return config.get("map_min_side"), self.map_max_side or config.get("max_side")
+
+    def map_key(self, rgb: np.ndarray):
+        """Two network segmenters with equal keys make the same map of ``rgb``: the weights, how
+        they run, and the size the plan is brought to."""
+        _, config = self._load()
+        side = (512, 512) if config.get("input_mode") == "resize512" else \
+            _working_shape(rgb.shape[:2], *self._side_limits(True))
+        return (type(self).__name__, str(self.weights), self.runtime, self._tile_size(), self.overlap,
+                self._flips(True), side)
 
     def _check(self) -> None:
         if self.runtime not in RUNTIMES:
             raise ConfigError(f"The 'runtime' parameter of {type(self).__name__} must be one of {list(RUNTIMES)}. "
                               f"Got {self.runtime!r} instead.")
-        check_positive(type(self).__name__, tile=self.tile)
+        check_positive(type(self).__name__, tile=self.tile, map_max_side=self.map_max_side)
         if self.flips is not None and self.flips not in FLIPS:
             raise ConfigError(f"The 'flips' parameter of {type(self).__name__} must be one of {sorted(FLIPS)}. "
                               f"Got {self.flips!r} instead.")
@@ -122,12 +142,14 @@ class NeuralSegmenter(Segmenter):
 
     def _decide(self, probs: np.ndarray, bias_key: str = "class_bias") -> np.ndarray:
         """Class map: the most probable class after the weights' biases (none: 0): ``class_bias``,
-        calibrated on pixels, or for maps ``map_bias`` where the weights have one."""
+        calibrated on pixels, or for maps ``map_bias`` where the weights have one. Overwrites ``probs``."""
         config = self._load()[1]
         bias = config.get(bias_key, config.get("class_bias"))
         if not bias:
             return probs.argmax(0).astype(np.uint8)
-        return (log_probs(probs) + np.asarray(bias, np.float32)[:, None, None]).argmax(0).astype(np.uint8)
+        logp = np.log(np.clip(probs, 1e-6, 1.0, out=probs), out=probs)  # in place: a 40 MP plan's are 0.5 GB
+        logp += np.asarray(bias, np.float32)[:, None, None]
+        return logp.argmax(0).astype(np.uint8)
 
     def _tile_size(self) -> int:
         """The tile (the weights' own unless given), capped where the exported ONNX graph has no
@@ -195,19 +217,37 @@ class NeuralSegmenter(Segmenter):
 
 
 def _working_size(rgb: np.ndarray, min_side: int | None, max_side: int | None) -> np.ndarray:
-    """``rgb`` resized so that its longer side lies within ``min_side`` and ``max_side`` (either may be
-    None; config.json's ``max_side``, the working resolution the network was trained at, and for maps its
-    ``map_min_side``): brought down with area interpolation, brought up with cubic."""
+    """``rgb`` resized to :func:`_working_shape`: brought down with area interpolation, up with cubic."""
     import cv2
 
-    long = max(rgb.shape[:2])
+    h, w = _working_shape(rgb.shape[:2], min_side, max_side)
+    if (h, w) == rgb.shape[:2]:
+        return rgb
+    return cv2.resize(rgb, (w, h), interpolation=cv2.INTER_AREA if h < rgb.shape[0] else cv2.INTER_CUBIC)
+
+
+def _working_shape(shape: tuple, min_side: int | None, max_side: int | None) -> tuple:
+    """(height, width) with the longer side brought within ``min_side`` and ``max_side`` (either may be
+    None; config.json's ``max_side``, the working resolution the network was trained at, and for maps its
+    ``map_min_side``)."""
+    long = max(shape)
     f = min(1.0, max_side / long) if max_side else 1.0
     if min_side and long < min_side:
         f = min_side / long
     if f == 1.0:
-        return rgb
-    size = (max(1, round(rgb.shape[1] * f)), max(1, round(rgb.shape[0] * f)))
-    return cv2.resize(rgb, size, interpolation=cv2.INTER_AREA if f < 1 else cv2.INTER_CUBIC)
+        return tuple(shape)
+    return max(1, round(shape[0] * f)), max(1, round(shape[1] * f))
+
+
+def _resized(probs: np.ndarray, h: int, w: int) -> np.ndarray:
+    """(classes, h, w) probabilities from the network's working size, one class at a time into one array."""
+    import cv2
+
+    shrink = cv2.INTER_AREA if probs.shape[1] > h else cv2.INTER_LINEAR
+    out = np.empty((probs.shape[0], h, w), np.float32)
+    for c, p in enumerate(probs):
+        cv2.resize(p, (w, h), dst=out[c], interpolation=shrink)
+    return out
 
 
 def log_probs(probs: np.ndarray) -> np.ndarray:
