@@ -434,6 +434,24 @@ def test_map_max_side_brings_large_plans_down_for_maps_only(tmp_path):
         create_segmenter("unet", weights=str(tmp_path), map_max_side=0).map_classes(small)
 
 
+def test_segmenters_of_the_same_weights_share_one_loaded_network(tmp_path):
+    """A segmenter told to share another's network (auto's candidates) runs on that one's model and
+    makes the maps it would make on its own; other weights are not shared."""
+    model = create_model("unet", base=4, depth=3).eval()
+    wio.save(model, tmp_path / "a", name="unet", extra={"max_side": 512})
+    wio.save(create_model("unet", base=4, depth=3).eval(), tmp_path / "b", name="unet", extra={"max_side": 512})
+    first = create_segmenter("unet", weights=str(tmp_path / "a"), runtime="torch")
+    alone = create_segmenter("unet", weights=str(tmp_path / "a"), runtime="torch", map_max_side=64)
+    coarse = create_segmenter("unet", weights=str(tmp_path / "a"), runtime="torch", map_max_side=64)
+    other = create_segmenter("unet", weights=str(tmp_path / "b"), runtime="torch")
+    assert coarse.share_network(first) and not other.share_network(first)
+    assert coarse._load()[0] is first._load()[0] and other._load()[0] is not first._load()[0]
+    from floortopo.synth import generate_plan
+
+    plan = generate_plan("hospital", seed=3, index=0).image[:200, :300]
+    assert np.array_equal(coarse.map_classes(plan), alone.map_classes(plan))
+
+
 def test_turned_crops_keep_the_mask_on_the_drawing():
     """A crop turned by a random angle turns its truth with it: wall pixels stay on dark ink."""
     from dataclasses import replace

@@ -33,6 +33,20 @@ def test_config_sources(tmp_path):
     assert load_config(tmp_path / "c.json").segmenter_params == {"max_gap": 70}
 
 
+def test_the_readmes_config_example_builds_the_default_pipeline(tmp_path):
+    """The README's TOML example loads as it stands, and its auto candidates are auto's defaults."""
+    from pathlib import Path
+
+    from floortopo.segment.auto import AutoSegmenter
+
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    (tmp_path / "c.toml").write_text(readme.split("```toml\n", 1)[1].split("```", 1)[0])
+    pipe = Pipeline.from_config(tmp_path / "c.toml")
+    labels = [label for label, _ in pipe.segmenter._built()]
+    assert labels == [label for label, _ in AutoSegmenter()._built()]
+    assert labels == ["classical", "unet", "unet(map_max_side=1300)"]
+
+
 @pytest.mark.parametrize("cfg, message", [
     ({"ocrr": "none"}, "unknown key 'ocrr'; valid keys: graph, ocr, ocr_params, ocr_reread"),
     ({"graph": {"min_door": 3}}, "unknown key 'min_door'; valid keys: close_fraction"),

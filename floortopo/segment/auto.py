@@ -64,6 +64,8 @@ class AutoSegmenter(Segmenter):
                 raise ConfigError(f"The '{key}' parameter of AutoSegmenter must be a number >= 0. Got {value!r} instead.")
         if self._segmenters is None:
             self._segmenters = [_candidate(c) for c in self.candidates]
+            for i, (_, seg) in enumerate(self._segmenters):  # one network in memory for several candidates
+                any(seg.share_network(earlier) for _, earlier in self._segmenters[:i])
         names = [name for name, _ in self._segmenters]
         if self.pixels is not None and self.pixels not in names:
             raise ConfigError(f"The 'pixels' parameter of AutoSegmenter must be None or one of the candidates' names "

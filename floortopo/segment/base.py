@@ -57,6 +57,11 @@ class Segmenter:
     def _map_segment(self, rgb: np.ndarray) -> np.ndarray:
         return self._segment(rgb)
 
+    def share_network(self, other: "Segmenter") -> bool:
+        """Run on ``other``'s loaded model where both would load the same one; whether they do (a
+        segmenter without one: never)."""
+        return False
+
     def map_key(self, rgb: np.ndarray):
         """A hashable that two segmenters share only where they make the same map of ``rgb`` (so one
         map serves both), or None: none shared."""

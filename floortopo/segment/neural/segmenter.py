@@ -49,8 +49,19 @@ class NeuralSegmenter(Segmenter):
         self.flips = flips
         self.map_max_side = map_max_side
         self._model = self._config = self._session = None
+        self._network_of = None  # a segmenter whose loaded network and ONNX session this one runs on
+
+    def share_network(self, other: Segmenter) -> bool:
+        """Run on ``other``'s loaded network (and ONNX session, about 0.35 GB at a 4 MP plan) where both
+        load the same weights the same way; whether they do."""
+        same = type(other) is type(self) and (other.weights, other.runtime) == (self.weights, self.runtime)
+        if same and other is not self:
+            self._network_of = other._network_of or other
+        return same
 
     def _load(self):
+        if self._network_of is not None:
+            return self._network_of._load()
         if self._model is None:
             from . import weights as w
 
@@ -211,9 +222,10 @@ class NeuralSegmenter(Segmenter):
             return model(torch.from_numpy(batch)).numpy()
 
     def _onnx(self, batch: np.ndarray) -> np.ndarray:
-        if self._session is None:
-            self._session = onnx_session(self._load()[0])
-        return self._session.run(None, {"image": batch})[0]
+        owner = self._network_of or self
+        if owner._session is None:
+            owner._session = onnx_session(owner._load()[0])
+        return owner._session.run(None, {"image": batch})[0]
 
 
 def _working_size(rgb: np.ndarray, min_side: int | None, max_side: int | None) -> np.ndarray:

@@ -1,0 +1,76 @@
+"""Auto's maps with one candidate list against another, on tuning sets: what its candidates were chosen on.
+
+    python benchmarks/auto_candidates.py cvc-train            # CVC-FP training families, no image0* scans
+    python benchmarks/auto_candidates.py synth                # varied seed 5000 and presets seed 9600
+    python benchmarks/auto_candidates.py cvc-val              # held out: run once, after choosing
+
+Each candidate list (``LISTS``) maps every plan (OCR off); rooms and doors are Table III matches
+(on CVC-FP, which has no corridor truth, corridors count as rooms), rooms by IoU >= 0.5 where the set
+has room regions, with which candidate each plan's map came from. Prints a markdown table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import time
+from pathlib import Path
+
+from floortopo.datasets import CVCFP
+from floortopo.evaluate import RegionScore, TopologyScore, corridors_as_rooms, score_maps, score_regions
+from floortopo.pipeline import Pipeline
+from floortopo.segment.auto import AutoSegmenter
+
+DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
+LISTS = {"classical, unet": ("classical", "unet"),
+         "classical, unet, unet at 1300 px": ("classical", "unet", ("unet", {"map_max_side": 1300}))}
+
+
+def plans(which: str):
+    """(truth map, room regions or None, image) of a set's plans; room regions only on CVC-FP."""
+    if which == "synth":
+        import sys
+
+        sys.path.insert(0, str(Path(__file__).parent))
+        from chooser import tuning_plans
+
+        for _, _, image, truth, real, _ in tuning_plans():
+            if real:
+                return
+            yield truth, None, image
+        return
+    cvc = CVCFP(DATA / "cvc-fp", split=which.removeprefix("cvc-"))
+    cvc.ids = [i for i in cvc.ids if not i.startswith("image")]  # the 42 MP scans take minutes each
+    for s in cvc:
+        yield s.map, s.rooms, s.image
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("set", choices=("cvc-train", "cvc-val", "synth"))
+    args = ap.parse_args()
+    print(f"| {args.set}: candidates | plans | rooms % | doors % | room FP % | door FP % | rooms by IoU R / P | s | maps kept |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for label, candidates in LISTS.items():
+        pipe = Pipeline.from_config(ocr="none")
+        pipe.segmenter = AutoSegmenter(candidates=candidates)
+        topo, regions, kept, t0, n = TopologyScore(), RegionScore(), collections.Counter(), time.time(), 0
+        for truth, rooms, image in plans(args.set):
+            result = pipe.run(image)
+            if rooms is None:
+                topo.add(score_maps(result.map, truth))
+            else:
+                topo.add(score_maps(corridors_as_rooms(result.map), truth))
+                regions.add(score_regions(result.rooms, rooms))
+            kept[pipe.segmenter.last_choice] += 1
+            n += 1
+        p = topo.percentages()
+        iou = f"{100 * regions.matched / regions.truth:.1f} / {100 * regions.matched / regions.predicted:.1f}" \
+            if regions.truth else "-"
+        print(f"| {label} | {n} | {p['rooms']:.1f} | {p['doors']:.1f} | {100 * topo.rooms.fp / topo.rooms.truth:.1f} | "
+              f"{100 * topo.doors.fp / topo.doors.truth:.1f} | {iou} | {time.time() - t0:.0f} | "
+              f"{', '.join(f'{k} {v}' for k, v in kept.items())} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
