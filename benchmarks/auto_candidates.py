@@ -23,11 +23,22 @@ from floortopo.segment.auto import AutoSegmenter
 
 DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 LISTS = {"classical, unet": ("classical", "unet"),
-         "classical, unet, unet at 1300 px": ("classical", "unet", ("unet", {"map_max_side": 1300}))}
+         "classical, unet, unet at 1300 px": ("classical", "unet", ("unet", {"map_max_side": 1300})),
+         **{f"+ unet at {side} px": ("classical", "unet", ("unet", {"map_max_side": 1300}), ("unet", {"map_min_side": side}))
+            for side in (900, 1000, 1200)}}
 
 
 def plans(which: str):
     """(truth map, room regions or None, image) of a set's plans; room regions only on CVC-FP."""
+    if which == "r3d-train":  # the 18 plans of its validation tenth and the first 40
+        from floortopo.datasets import R3D
+        from floortopo.datasets.truth import truth_map_from_labels
+
+        train = R3D(DATA / "r3d", split="train")
+        for k in [*range(40), *range(len(train) - 18, len(train))]:
+            s = train[k]
+            yield truth_map_from_labels(s), s.rooms, s.image
+        return
     if which == "synth":
         import sys
 
@@ -47,11 +58,14 @@ def plans(which: str):
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("set", choices=("cvc-train", "cvc-val", "synth"))
+    ap.add_argument("set", choices=("cvc-train", "cvc-val", "r3d-train", "synth"))
+    ap.add_argument("--lists", help="the LISTS labels to run, separated by ';' (default all)")
     args = ap.parse_args()
     print(f"| {args.set}: candidates | plans | rooms % | doors % | room FP % | door FP % | rooms by IoU R / P | s | maps kept |")
     print("|---|---|---|---|---|---|---|---|---|")
     for label, candidates in LISTS.items():
+        if args.lists and label not in args.lists.split(";"):
+            continue
         pipe = Pipeline.from_config(ocr="none")
         pipe.segmenter = AutoSegmenter(candidates=candidates)
         topo, regions, kept, t0, n = TopologyScore(), RegionScore(), collections.Counter(), time.time(), 0

@@ -9,6 +9,12 @@ rooms). Within ``margin`` of the best, the earlier candidate wins; an empty map 
 plans only (``benchmarks/chooser.py``): classical first (it is exact on the drawings it knows),
 the isolation weight 0.5, the lumping weight 1, a margin of 0.1.
 
+The network also runs at other sizes, since no one size reads every plan best: large scans are read
+at 1300 px a side as well as at the network's 2048, small plans at 1000 px as well as at its 800
+(``map_max_side``, ``map_min_side``). Chosen on tuning plans (``benchmarks/auto_candidates.py``,
+``benchmarks/results/auto_candidates.md``): 61 CVC-FP training-family plans rooms 67.8 -> 71.7 %,
+58 R3D train plans 83.7 -> 86.6 %.
+
 Pixels (``segment``) are another matter: on every tuning set the network's pixels beat classical's,
 at the 512 protocol and at native size, even on plans where classical's map is the better one (a
 map needs the walls closed, a pixel score rewards their exact extent; ``chooser_pixels.md``). So
@@ -21,6 +27,11 @@ import numpy as np
 
 from ..errors import ConfigError
 from .base import Segmenter
+
+
+#: classical first (exact on the drawings it knows), then unet at its own map size, and unet with large
+#: plans read at 1300 px and small ones at 1000 px (within those sizes their maps are unet's own and made once)
+CANDIDATES = ("classical", "unet", ("unet", {"map_max_side": 1300}), ("unet", {"map_min_side": 1000}))
 
 
 class AutoSegmenter(Segmenter):
@@ -42,9 +53,10 @@ class AutoSegmenter(Segmenter):
     """
 
     name = "auto"
-    description = "Runs classical and unet (on large plans unet at two sizes) and keeps the map that holds together best; pixels are unet's."
+    description = ("Runs classical and unet (unet at more than one size) and keeps the map that holds together "
+                   "best; pixels are unet's.")
 
-    def __init__(self, *, candidates: tuple = ("classical", "unet", ("unet", {"map_max_side": 1300})), margin: float = 0.1, isolated_weight: float = 0.5,
+    def __init__(self, *, candidates: tuple = CANDIDATES, margin: float = 0.1, isolated_weight: float = 0.5,
                  lumped_weight: float = 1.0, pixels: str | None = "unet"):
         self.candidates = candidates
         self.margin = margin

@@ -32,21 +32,23 @@ class NeuralSegmenter(Segmenter):
         Test-time augmentation: each tile also runs mirrored left-right (2) and upside down (4), and
         the probabilities are averaged; costs that many times the time. Defaults to the weights' own
         (``flips`` in config.json, and for maps ``map_flips`` where they have one), else 1.
-    map_max_side : int, optional
-        For maps (:meth:`map_classes`), plans whose longer side exceeds this are brought down to it
-        before the network; default the weights' ``max_side``, the resolution they were trained at.
-        Pixels (:meth:`segment`) keep the weights' own.
+    map_min_side, map_max_side : int, optional
+        For maps (:meth:`map_classes`), plans whose longer side is under ``map_min_side`` are brought up
+        to it, and over ``map_max_side`` down to it, before the network; defaults: the weights'
+        ``map_min_side`` (none: no minimum) and ``max_side``, the resolution they were trained at.
+        Pixels (:meth:`segment`) are read at the plan's size within the weights' ``max_side``.
     """
 
     model_name = ""
 
     def __init__(self, *, weights=None, runtime: str = "auto", tile: int | None = None, overlap: int = 64,
-                 flips: int | None = None, map_max_side: int | None = None):
+                 flips: int | None = None, map_min_side: int | None = None, map_max_side: int | None = None):
         self.weights = weights
         self.runtime = runtime
         self.tile = tile
         self.overlap = overlap
         self.flips = flips
+        self.map_min_side = map_min_side
         self.map_max_side = map_max_side
         self._model = self._config = self._session = None
         self._network_of = None  # a segmenter whose loaded network and ONNX session this one runs on
@@ -120,7 +122,7 @@ class NeuralSegmenter(Segmenter):
         config = self._load()[1]
         if not for_map:
             return None, config.get("max_side")
-        return config.get("map_min_side"), self.map_max_side or config.get("max_side")
+        return self.map_min_side or config.get("map_min_side"), self.map_max_side or config.get("max_side")
 
     def map_key(self, rgb: np.ndarray):
         """Two network segmenters with equal keys make the same map of ``rgb``: the weights, how
@@ -135,7 +137,8 @@ class NeuralSegmenter(Segmenter):
         if self.runtime not in RUNTIMES:
             raise ConfigError(f"The 'runtime' parameter of {type(self).__name__} must be one of {list(RUNTIMES)}. "
                               f"Got {self.runtime!r} instead.")
-        check_positive(type(self).__name__, tile=self.tile, map_max_side=self.map_max_side)
+        check_positive(type(self).__name__, tile=self.tile, map_min_side=self.map_min_side,
+                       map_max_side=self.map_max_side)
         if self.flips is not None and self.flips not in FLIPS:
             raise ConfigError(f"The 'flips' parameter of {type(self).__name__} must be one of {sorted(FLIPS)}. "
                               f"Got {self.flips!r} instead.")
