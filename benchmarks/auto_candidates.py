@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import argparse
 import collections
+import itertools
+import json
 import time
 from pathlib import Path
 
@@ -59,6 +61,8 @@ def plans(which: str):
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("set", choices=("cvc-train", "cvc-val", "r3d-train", "synth"))
+    ap.add_argument("--graph", default="{}", help="graph options as JSON, e.g. '{\"twin_reach\": 0}'")
+    ap.add_argument("--first", type=int, help="only the set's first N plans")
     ap.add_argument("--lists", help="the LISTS labels to run, separated by ';' (default all)")
     args = ap.parse_args()
     print(f"| {args.set}: candidates | plans | rooms % | doors % | room FP % | door FP % | rooms by IoU R / P | s | maps kept |")
@@ -66,10 +70,10 @@ def main() -> None:
     for label, candidates in LISTS.items():
         if args.lists and label not in args.lists.split(";"):
             continue
-        pipe = Pipeline.from_config(ocr="none")
+        pipe = Pipeline.from_config({"ocr": "none", "graph": json.loads(args.graph)})
         pipe.segmenter = AutoSegmenter(candidates=candidates)
         topo, regions, kept, t0, n = TopologyScore(), RegionScore(), collections.Counter(), time.time(), 0
-        for truth, rooms, image in plans(args.set):
+        for truth, rooms, image in itertools.islice(plans(args.set), args.first):
             result = pipe.run(image)
             if rooms is None:
                 topo.add(score_maps(result.map, truth))

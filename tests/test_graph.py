@@ -107,6 +107,25 @@ def test_a_door_crack_far_narrower_than_the_plans_doors_is_no_door_unless_it_is_
     assert len(build_map(m, options=GraphOptions(min_door_share=0)).map.nodes_of("door")) == 5
 
 
+def test_a_door_split_in_two_is_one_door_but_two_doors_a_room_apart_are_two():
+    """Four rooms in a row joined by 25 px doors: the first door is split by a 2 px wall stroke (a
+    leaf line the network kept) into two pieces, one door (the wider piece); the last partition has
+    two doors 50 px apart, two doors."""
+    m = np.zeros((140, 380), np.uint8)
+    m[10:14, 10:370] = WALL
+    m[126:130, 10:370] = WALL
+    for x in (10, 98, 186, 274, 366):
+        m[10:130, x:x + 4] = WALL
+    m[50:75, 98:102] = DOOR
+    m[63:65, 98:102] = WALL  # the stroke across the first door
+    m[50:75, 186:190] = DOOR
+    m[20:45, 274:278] = m[95:120, 274:278] = DOOR
+    doors = build_map(m).map.nodes_of("door")
+    assert sorted(round(d["width"]) for d in doors) == [12, 24, 24, 24]
+    first = build_map(m, options=GraphOptions(twin_reach=0)).map.nodes_of("door")
+    assert sorted(round(d["width"]) for d in first) == [9, 12, 24, 24, 24]
+
+
 def test_furniture_drawn_closed_is_not_a_room_but_a_doorless_closet_by_the_outer_wall_is():
     m = np.zeros((160, 240), np.uint8)
     m[10:14, 10:230] = m[146:150, 10:230] = WALL

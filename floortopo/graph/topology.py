@@ -72,6 +72,12 @@ class GraphOptions:
     # training-family plans 117 -> 100 % (96 % dropping every crack), synthetic 1.7 % either way;
     # 0.4 and 0.5 (unet maps) cost a true door on R3D and on CVC-FP
     min_door_share: float = 0.3
+    # a door whose centre lies within twin_reach of the plan's median door width of a wider door
+    # joining the same two spaces is a piece of that door (a leaf line or a blip split it), not a
+    # second door (see _without_twins; 0: off). Tuning sets, auto maps, door FP (recall unchanged on
+    # each): 58 R3D train plans 14.7 -> 13.3 %, 12 CVC-FP training-family plans 83.8 -> 80.8 %,
+    # synthetic 4.6 -> 4.4 %; 0.6: R3D 13.9 %; 1.3: R3D 12.4 % but doors found 84.8 -> 84.2 %
+    twin_reach: float = 0.9
     min_elongation: float = 4.0  # corridor shape rule
     min_doors: int = 3
     corner_angle: float = 40.0  # degrees of turn that make a corridor corner
@@ -120,7 +126,7 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
         labels[np.isin(labels, list(specks))] = 0
         regions = [r for r in regions if r.label not in specks]
         doors = find_doors(masks.door_parts, masks.window_parts, labels, outside)
-    doors = _without_cracks(doors, options.min_door_share)
+    doors = _without_twins(_without_cracks(doors, options.min_door_share), options.twin_reach)
     doors += _passages(cuts, doors)
     for d in doors:
         if d.kind == "stray":  # free space again, so a corridor's skeleton runs on through it
@@ -208,6 +214,23 @@ def _without_cracks(doors, share: float) -> list:
         return ways.has_node(a) and ways.has_node(b) and nx.has_path(ways, a, b)
 
     return [d for i, d in enumerate(doors) if i not in cracks or not joined(*d.rooms)]
+
+
+def _without_twins(doors, reach: float) -> list:
+    """``doors`` less each door whose centre lies within ``reach`` times the median door width of a
+    wider door between the same two rooms: a piece of that door."""
+    widths = [d.width for d in doors if d.kind == "door"]
+    if reach <= 0 or not widths:
+        return doors
+    near = reach * float(np.median(widths))
+    kept = []
+    for k in sorted((k for k, d in enumerate(doors) if d.kind == "door"), key=lambda k: -doors[k].width):
+        d = doors[k]
+        if not any(set(doors[j].rooms) == set(d.rooms) and np.hypot(*np.subtract(doors[j].centre, d.centre)) < near
+                   for j in kept):
+            kept.append(k)
+    kept = set(kept)
+    return [d for k, d in enumerate(doors) if d.kind != "door" or k in kept]
 
 
 def _passages(cuts, doors) -> list:
