@@ -1,12 +1,14 @@
 """Auto's maps with one candidate list against another, on tuning sets: what its candidates were chosen on.
 
-    python benchmarks/auto_candidates.py cvc-train            # CVC-FP training families, no image0* scans
-    python benchmarks/auto_candidates.py synth                # varied seed 5000 and presets seed 9600
-    python benchmarks/auto_candidates.py cvc-val              # held out: run once, after choosing
+    python benchmarks/auto_candidates.py cvc-train [--first 12]  # CVC-FP training families, no image0* scans
+    python benchmarks/auto_candidates.py r3d-train              # R3D train's last 18 and first 40 plans
+    python benchmarks/auto_candidates.py synth                  # varied seed 5000 and presets seed 9600
+    python benchmarks/auto_candidates.py cvc-val                # held out: run once, after choosing
+    options: --lists 'LABEL;LABEL' (default every list), --graph '{"twin_reach": 0}' (graph options)
 
 Each candidate list (``LISTS``) maps every plan (OCR off); rooms and doors are Table III matches
-(on CVC-FP, which has no corridor truth, corridors count as rooms), rooms by IoU >= 0.5 where the set
-has room regions, with which candidate each plan's map came from. Prints a markdown table.
+(on CVC-FP and R3D, which have no corridor truth, corridors count as rooms), rooms by IoU >= 0.5
+there, with which candidate each plan's map came from. Prints a markdown table.
 """
 
 from __future__ import annotations
@@ -26,12 +28,12 @@ from floortopo.segment.auto import AutoSegmenter
 DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 LISTS = {"classical, unet": ("classical", "unet"),
          "classical, unet, unet at 1300 px": ("classical", "unet", ("unet", {"map_max_side": 1300})),
-         **{f"+ unet at {side} px": ("classical", "unet", ("unet", {"map_max_side": 1300}), ("unet", {"map_min_side": side}))
-            for side in (900, 1000, 1200)}}
+         **{f"+ unet at {side} px": ("classical", "unet", ("unet", {"map_max_side": 1300}),
+                                     ("unet", {"map_min_side": side})) for side in (900, 1000, 1200)}}
 
 
 def plans(which: str):
-    """(truth map, room regions or None, image) of a set's plans; room regions only on CVC-FP."""
+    """(truth map, room regions or None, image) of a set's plans; synthetic plans have no regions."""
     if which == "r3d-train":  # the 18 plans of its validation tenth and the first 40
         from floortopo.datasets import R3D
         from floortopo.datasets.truth import truth_map_from_labels
@@ -65,7 +67,8 @@ def main() -> None:
     ap.add_argument("--first", type=int, help="only the set's first N plans")
     ap.add_argument("--lists", help="the LISTS labels to run, separated by ';' (default all)")
     args = ap.parse_args()
-    print(f"| {args.set}: candidates | plans | rooms % | doors % | room FP % | door FP % | rooms by IoU R / P | s | maps kept |")
+    print(f"| {args.set}: candidates | plans | rooms % | doors % | room FP % | door FP % | rooms by IoU R / P | s "
+          "| maps kept |")
     print("|---|---|---|---|---|---|---|---|---|")
     for label, candidates in LISTS.items():
         if args.lists and label not in args.lists.split(";"):

@@ -77,7 +77,9 @@ class AutoSegmenter(Segmenter):
         if self._segmenters is None:
             self._segmenters = [_candidate(c) for c in self.candidates]
             for i, (_, seg) in enumerate(self._segmenters):  # one network in memory for several candidates
-                any(seg.share_network(earlier) for _, earlier in self._segmenters[:i])
+                for _, earlier in self._segmenters[:i]:
+                    if seg.share_network(earlier):
+                        break
         names = [name for name, _ in self._segmenters]
         if self.pixels is not None and self.pixels not in names:
             raise ConfigError(f"The 'pixels' parameter of AutoSegmenter must be None or one of the candidates' names "
@@ -123,8 +125,12 @@ def _candidate(spec) -> tuple:
 
     if isinstance(spec, Segmenter):
         return spec.name, spec
-    name, params = (spec, {}) if isinstance(spec, str) else \
-        tuple(spec) if isinstance(spec, (list, tuple)) and len(spec) == 2 else (None, None)
+    if isinstance(spec, str):
+        name, params = spec, {}
+    elif isinstance(spec, (list, tuple)) and len(spec) == 2:
+        name, params = spec
+    else:
+        name = params = None
     if not isinstance(name, str) or name == "auto" or not isinstance(params, dict):
         raise ConfigError(f"Each of AutoSegmenter's 'candidates' must be a segmenter's name (not 'auto'), a "
                           f"(name, params) pair or a segmenter. Got {spec!r} instead.")
