@@ -117,8 +117,9 @@ class NeuralSegmenter(Segmenter):
         return out
 
     def _side_limits(self, for_map: bool) -> tuple:
-        """(min_side, max_side) a plan's longer side is brought within before the network: for
-        maps the weights' ``map_min_side`` (pixels lose more than maps gain) and ``map_max_side``."""
+        """(min_side, max_side) a plan's longer side is brought within before the network: the
+        weights' ``max_side``, and for maps this segmenter's ``map_min_side`` and ``map_max_side``,
+        else the weights' ``map_min_side`` (pixels lose more than maps gain) and ``max_side``."""
         config = self._load()[1]
         if not for_map:
             return None, config.get("max_side")
