@@ -153,8 +153,8 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
         for r in d.rooms:
             door_count[r] = door_count.get(r, 0) + 1
     corridor_labels = set()
-    door_widths = [d.width for d in doors if d.kind == "door"]
-    min_width = 0.4 * float(np.median(door_widths)) if door_widths else 0.0  # people fit through doors
+    median = _median_door_width(doors)
+    min_width = 0.4 * median if median is not None else 0.0  # people fit through doors
     shapes = {}
     for r in regions:
         x, y, w, h = r.bbox
@@ -196,6 +196,12 @@ def _drop_margins(masks, labels, regions, footprint, options):
     return footprint, [r for r in regions if r.label not in margins]
 
 
+def _median_door_width(doors) -> float | None:
+    """The median width of ``doors``' doors (not openings or strays); None where there is none."""
+    widths = [d.width for d in doors if d.kind == "door"]
+    return float(np.median(widths)) if widths else None
+
+
 def _without_cracks(doors, share: float) -> list:
     """``doors`` less the doors narrower than ``share`` of their median width (no one walks through)
     whose two rooms a chain of the other doors joins anyway: a narrow door that is the only way
@@ -203,10 +209,10 @@ def _without_cracks(doors, share: float) -> list:
     cut them apart."""
     import networkx as nx
 
-    widths = [d.width for d in doors if d.kind == "door"]
-    if share <= 0 or not widths:
+    median = _median_door_width(doors)
+    if share <= 0 or median is None:
         return doors
-    least = share * float(np.median(widths))
+    least = share * median
     cracks = {i for i, d in enumerate(doors) if d.kind == "door" and d.width < least}
     ways = nx.Graph([d.rooms for i, d in enumerate(doors) if i not in cracks and d.kind == "door"])
 
@@ -219,10 +225,10 @@ def _without_cracks(doors, share: float) -> list:
 def _without_twins(doors, reach: float) -> list:
     """``doors`` less each door whose centre lies within ``reach`` times the median door width of a
     wider door between the same two rooms: a piece of that door."""
-    widths = [d.width for d in doors if d.kind == "door"]
-    if reach <= 0 or not widths:
+    median = _median_door_width(doors)
+    if reach <= 0 or median is None:
         return doors
-    near = reach * float(np.median(widths))
+    near = reach * median
     kept = []
     for k in sorted((k for k, d in enumerate(doors) if d.kind == "door"), key=lambda k: -doors[k].width):
         d = doors[k]
