@@ -97,14 +97,15 @@ def test_cvcfp_door_gap_of_a_drawn_sector():
     barrier[100:110, 160:280] = True
     theta = np.linspace(0, np.pi / 2, 12)
     sector = np.vstack([[120, 110], np.c_[120 + 40 * np.cos(theta), 110 + 40 * np.sin(theta)]])
-    gap = door_gap(barrier, sector, max_depth=25)
+    gap = door_gap(barrier, sector, thickness=10)
     ys, xs = np.nonzero(gap)
     assert xs.min() == 120 and xs.max() == 159 and ys.min() == 100 and ys.max() == 109
 
 
 def test_cvcfp_door_gap_in_a_wall_thicker_than_the_limit():
-    """A garden door in a 30 px exterior wall is found with a 20 px depth limit (its jambs are wall
-    ends as deep as the gap); a closet between two thin walls, 60 px deep, is not closed over."""
+    """A garden door in a 30 px exterior wall is found in a plan of 8 px walls (depth limit 20 px):
+    its jambs are wall ends as deep as the gap. A closet between two thin walls, 60 px deep, is not
+    closed over: its door is a strip across its mouth."""
     from floortopo.datasets.cvcfp import door_gap
 
     theta = np.linspace(0, np.pi / 2, 12)
@@ -112,14 +113,38 @@ def test_cvcfp_door_gap_in_a_wall_thicker_than_the_limit():
     barrier[100:130, 20:120] = True
     barrier[100:130, 160:280] = True
     sector = np.vstack([[120, 130], np.c_[120 + 40 * np.cos(theta), 130 + 40 * np.sin(theta)]])
-    ys, xs = np.nonzero(door_gap(barrier, sector, max_depth=20))
+    ys, xs = np.nonzero(door_gap(barrier, sector, thickness=8))
     assert xs.min() == 120 and xs.max() == 159 and ys.min() == 100 and ys.max() == 129
 
     closet = np.zeros((240, 300), bool)
     closet[40:100, 100:106] = True  # two thin walls 40 px apart, 60 px long: a closet's sides
     closet[40:100, 146:152] = True
     sector = np.vstack([[106, 100], np.c_[106 + 40 * np.cos(theta), 100 + 40 * np.sin(theta)]])
-    assert not door_gap(closet, sector, max_depth=20).any()
+    ys, xs = np.nonzero(door_gap(closet, sector, thickness=8))
+    assert xs.min() >= 106 and xs.max() <= 146 and ys.min() >= 90 and ys.max() <= 101 and len(xs) > 200
+
+
+def test_cvcfp_every_door_of_a_plan_with_hairline_jambs_has_its_gap(data_dir):
+    """CVC-FP IIa_SL0801: four of its 13 door sectors stand between a wall end and the side of a
+    wall, where closing finds no gap; read off the sector's edge, each has one, and the truth map
+    has 12 doors (9 before: rooms joined by an unlabelled gap)."""
+    import cv2
+
+    from floortopo.datasets import CVCFP
+    from floortopo.datasets.cvcfp import door_gap, parse_polygons
+    from floortopo.raster import ridge_width
+
+    ds = CVCFP(data_dir / "cvc-fp", split="train")
+    image, svg = ds._files("IIa_SL0801")
+    polygons = parse_polygons(svg)
+    barrier = np.zeros(cv2.imread(str(image)).shape[:2], np.uint8)
+    for cls, pts in polygons:
+        if cls in ("Wall", "Window"):
+            cv2.fillPoly(barrier, [np.round(pts).astype(np.int32)], 1 if cls == "Wall" else 2)
+    thickness = ridge_width(barrier == 1)
+    gaps = [int(door_gap(barrier > 0, pts, thickness=thickness).sum()) for cls, pts in polygons if cls == "Door"]
+    assert len(gaps) == 13 and min(gaps) > 5 * thickness ** 2, gaps
+    assert len(ds[ds.ids.index("IIa_SL0801")].map.nodes_of("door")) == 12
 
 
 def test_cvcfp_rooms_grow_to_their_walls():

@@ -27,6 +27,8 @@ from .sample import PlanDataset, Sample
 TYPE_NAMES = ("background", "room")
 #: families kept for validation when ``split="val"`` (the rest are ``split="train"``)
 VALIDATION_FAMILIES = ("IIb", "Ic")
+#: a door's gap is at most this many wall thicknesses deep, unless its jambs are as deep
+MAX_GAP_DEPTH = 2.5
 
 
 def style_family(plan_id: str) -> str:
@@ -134,7 +136,7 @@ def rasterise(polygons, shape) -> tuple[np.ndarray, np.ndarray]:
         mask[(sep > 0) & (mask == 0)] = DOOR
     thickness = ridge_width(mask == WALL) or 1.0
     for sector in doors:
-        gap = door_gap(mask > 0, sector, max_depth=2.5 * thickness)
+        gap = door_gap(mask > 0, sector, thickness=thickness)
         mask[gap] = DOOR
     rooms[mask > 0] = 0
     return mask, grow_rooms(rooms, mask == 0, reach=1.5 * thickness)
@@ -155,15 +157,18 @@ def grow_rooms(rooms: np.ndarray, free: np.ndarray, *, reach: float) -> np.ndarr
     return out
 
 
-def door_gap(barrier: np.ndarray, sector: np.ndarray, *, max_depth: float) -> np.ndarray:
+def door_gap(barrier: np.ndarray, sector: np.ndarray, *, thickness: float) -> np.ndarray:
     """(H, W) bool: the opening in ``barrier`` (walls and windows) that a door's swing ``sector``
     stands in — the barrier closed along rows and along columns over the sector's size, in a window
-    around the sector, kept in the pieces that touch the sector and are at most ``max_depth`` px
-    deep across the wall line (deeper pieces are a small room between two walls, closed over), or
-    deeper where a jamb is a wall end as deep as the piece: a garden door in an exterior wall three
-    times as thick as the plan's partitions. A small room's ends are the sides of long walls."""
+    around the sector, kept in the pieces that touch the sector and are at most
+    :data:`MAX_GAP_DEPTH` times the plan's wall ``thickness`` deep across the wall line (deeper
+    pieces are a small room between two walls, closed over), or deeper where a jamb is a wall end as
+    deep as the piece: a garden door in an exterior wall three times as thick as the plan's
+    partitions. A small room's ends are the sides of long walls. Where closing finds no piece, the
+    gap is read off the sector's edge (:func:`gap_along_sector_edge`)."""
     import cv2
 
+    max_depth = MAX_GAP_DEPTH * thickness
     h, w = barrier.shape
     x0, y0 = np.floor(sector.min(0)).astype(int)
     x1, y1 = np.ceil(sector.max(0)).astype(int)
@@ -194,7 +199,73 @@ def door_gap(barrier: np.ndarray, sector: np.ndarray, *, max_depth: float) -> np
             best = (score, piece)
     if best is not None:
         out[ay0:ay1, ax0:ax1] = best[1]
+    else:  # no closed piece: one jamb is the side of a wall, or missing
+        out = gap_along_sector_edge(barrier, sector, thickness=thickness)
     return out
+
+
+def gap_along_sector_edge(barrier: np.ndarray, sector: np.ndarray, *, thickness: float) -> np.ndarray:
+    """(H, W) bool: the opening along the straight edge of a door's swing ``sector`` that lies on
+    its wall — for openings that closing cannot find: a door between the sides of two walls (a
+    recess's mouth), or beside a jamb the labels do not draw.
+
+    The hinge is the vertex between the sector's two longest edges (both leaves; the rest is arc).
+    Of the two, the wall's edge has barrier beyond its ends (its jambs) and little in the strip it
+    spans. The strip lies on the side of the edge where the jambs run on, as deep as they do, at
+    most ``thickness`` (the plan's walls).
+    """
+    pts = np.asarray(sector, float)
+    if len(pts) < 3:
+        return np.zeros(barrier.shape, bool)
+    lengths = np.linalg.norm(np.roll(pts, -1, 0) - pts, axis=1)  # edge k runs from vertex k to k + 1
+    hinge = int(np.argmax(lengths + np.roll(lengths, 1)))
+    found = [_edge_gap(barrier, pts[hinge], end, thickness) for end in (pts[(hinge + 1) % len(pts)], pts[hinge - 1])]
+    found = [f for f in found if f is not None]
+    return max(found, key=lambda f: f[0])[1] if found else np.zeros(barrier.shape, bool)
+
+
+def _edge_gap(barrier, hinge, end, thickness):
+    """(score, gap) for the opening along the sector edge ``hinge``-``end``, or None where the edge
+    has no jamb or runs along a wall (the open leaf against it)."""
+    import cv2
+
+    span = float(np.linalg.norm(end - hinge))
+    if span < 2:
+        return None
+    u = (end - hinge) / span
+    jambs = (hinge - 3 * u, end + 3 * u)
+    best = None
+    for normal in (np.array([-u[1], u[0]]), np.array([u[1], -u[0]])):
+        runs = [r for r in (_run(barrier, j, normal, int(np.ceil(thickness))) for j in jambs) if r > 0]
+        if runs and (best is None or (len(runs), min(runs)) > best[:2]):
+            best = (len(runs), min(runs), normal)
+    if best is None:
+        return None
+    jambs_found, depth, normal = best
+    strip = np.zeros(barrier.shape, np.uint8)
+    cv2.fillPoly(strip, [np.round([hinge, end, end + depth * normal, hinge + depth * normal]).astype(np.int32)], 1)
+    strip = strip > 0
+    inside = barrier[strip].mean() if strip.any() else 1.0
+    if inside > 0.5:
+        return None
+    return jambs_found - inside, strip & ~barrier
+
+
+def _run(barrier, start, direction, limit) -> int:
+    """How far barrier runs from ``start`` (beginning within 2 px of it) along ``direction``, at most
+    ``limit`` px; 0 where none begins there."""
+    h, w = barrier.shape
+    steps = np.arange(-2, limit + 1)
+    xs = np.round(start[0] + steps * direction[0]).astype(int)
+    ys = np.round(start[1] + steps * direction[1]).astype(int)
+    ok = (xs >= 0) & (xs < w) & (ys >= 0) & (ys < h)
+    on = np.zeros(len(steps), bool)
+    on[ok] = barrier[ys[ok], xs[ok]]
+    if not on[:5].any():
+        return 0
+    first = int(np.argmax(on[:5]))
+    stop = int(np.argmin(on[first:])) if not on[first:].all() else len(on) - first
+    return min(limit, max(1, first + stop - 2))
 
 
 def _ends_in_jamb(barrier: np.ndarray, stat) -> bool:
