@@ -242,13 +242,19 @@ def _edge_gap(barrier, hinge, end, thickness):
     if best is None:
         return None
     jambs_found, depth, normal = best
-    strip = np.zeros(barrier.shape, np.uint8)
-    cv2.fillPoly(strip, [np.round([hinge, end, end + depth * normal, hinge + depth * normal]).astype(np.int32)], 1)
-    strip = strip > 0
-    inside = barrier[strip].mean() if strip.any() else 1.0
+    quad = np.round([hinge, end, end + depth * normal, hinge + depth * normal]).astype(np.int32)
+    h, w = barrier.shape
+    (x0, y0), (x1, y1) = np.clip(quad.min(0), 0, None), np.minimum(quad.max(0) + 1, (w, h))
+    if x1 <= x0 or y1 <= y0:
+        return None
+    local = np.zeros((y1 - y0, x1 - x0), np.uint8)
+    cv2.fillPoly(local, [quad - (x0, y0)], 1)
+    inside = barrier[y0:y1, x0:x1][local > 0].mean() if local.any() else 1.0
     if inside > 0.5:
         return None
-    return jambs_found - inside, strip & ~barrier
+    gap = np.zeros((h, w), bool)
+    gap[y0:y1, x0:x1] = (local > 0) & ~barrier[y0:y1, x0:x1]
+    return jambs_found - inside, gap
 
 
 def _run(barrier, start, direction, limit) -> int:
