@@ -29,7 +29,9 @@ DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 LISTS = {"classical, unet": ("classical", "unet"),
          "classical, unet, unet at 1300 px": ("classical", "unet", ("unet", {"map_max_side": 1300})),
          **{f"+ unet at {side} px": ("classical", "unet", ("unet", {"map_max_side": 1300}),
-                                     ("unet", {"map_min_side": side})) for side in (900, 1000, 1200)}}
+                                     ("unet", {"map_min_side": side})) for side in (900, 1000, 1200)},
+         "+ unet with faint ink darkened": ("classical", "unet", ("unet", {"map_max_side": 1300}),
+                                            ("unet", {"map_min_side": 1000}), ("unet", {"map_darken_ink": True}))}
 
 
 def plans(which: str):

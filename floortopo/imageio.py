@@ -178,6 +178,36 @@ def level_paper(rgb: np.ndarray, *, min_share: float = 0.2, darkest: int = 48) -
     return np.clip(rgb.astype(np.float32) * gain, 0, 255).astype(np.uint8)
 
 
+def faint_ink(rgb: np.ndarray, *, faint: int = 120, min_share: float = 0.002) -> float | None:
+    """The grey level of a plan's darker strokes (the 10th percentile of its pixels under 225) where
+    even those are lighter than ``faint`` (a scan in light grey; a large CAD plan of hairlines brought
+    down to a network's working size), else None; None too where under ``min_share`` of the plan is
+    stroke. At a network's working size (800-2048 px): R3D train at most 88, CVC-FP 146 (2 of 81 over
+    120), real-dev's estate-agent plans up to 105; its faint CubiCasa scan 166, its MLSTRUCT-FP
+    offices 172-216; synthetic faint, grey and outline plans up to 158."""
+    import cv2
+
+    if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+        raise InvalidImageError(f"expected an (H, W, 3) uint8 RGB array, got {rgb.dtype} {rgb.shape}")
+    lum = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)[::2, ::2]  # every other pixel is plenty for a percentile
+    strokes = lum[lum < 225]
+    if strokes.size < min_share * lum.size:
+        return None
+    ink = float(np.percentile(strokes, 10))
+    return ink if ink > faint else None
+
+
+def darken_ink(rgb: np.ndarray, *, target: int = 40) -> np.ndarray:
+    """``rgb`` with its tones stretched from the paper so that its :func:`faint_ink` level becomes
+    ``target``, so a faint drawing looks like the black-ink plans a network was trained on; a plan
+    whose ink is not faint comes back as it is."""
+    ink = faint_ink(rgb)
+    if ink is None:
+        return rgb
+    gain = (255.0 - target) / (255.0 - ink)
+    return np.clip(255.0 - (255.0 - rgb.astype(np.float32)) * gain, 0, 255).astype(np.uint8)
+
+
 def write_atomic(path, data: bytes) -> None:
     """Write ``data`` to ``path`` through a temporary file, so a failure leaves no partial file."""
     path = Path(path)

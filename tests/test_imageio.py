@@ -104,6 +104,21 @@ def test_level_paper_whitens_grey_paper_and_keeps_white_plans():
         level_paper(plan[..., 0])
 
 
+def test_darken_ink_stretches_a_faint_drawing_and_keeps_a_black_one():
+    from floortopo.imageio import darken_ink, level_paper
+    from floortopo.synth import generate_plan
+
+    plan = level_paper(generate_plan("residential", seed=3).image)
+    assert darken_ink(plan) is plan  # black ink: unchanged
+    faint = (255 - (255 - plan.astype(np.float32)) * 0.3).astype(np.uint8)  # drawn in light grey
+    ink = plan.mean(2) < 100
+    assert faint[ink].mean() > 170
+    dark = darken_ink(faint)
+    assert dark[ink].mean() < 100 and np.median(dark) >= np.median(plan) - 6  # dark ink, the paper near as it was
+    with pytest.raises(InvalidImageError, match=r"\(H, W, 3\) uint8"):
+        darken_ink(plan[..., 0])
+
+
 def blueprint(rgb: np.ndarray) -> np.ndarray:
     """``rgb`` drawn as a blueprint: white strokes on dark blue paper."""
     ink = 1.0 - rgb.mean(axis=2, keepdims=True) / 255.0

@@ -434,6 +434,30 @@ def test_map_max_side_brings_large_plans_down_for_maps_only(tmp_path):
         create_segmenter("unet", weights=str(tmp_path), map_max_side=0).map_classes(small)
 
 
+def test_map_darken_ink_reads_a_faint_plan_darkened_for_maps_only(tmp_path):
+    """``map_darken_ink``: a plan drawn in light grey reaches the network with its ink dark for maps
+    (not for pixels), and its map key differs from plain unet's; a black-ink plan's is the same (auto
+    makes its map once)."""
+    from floortopo.imageio import level_paper
+    from floortopo.synth import generate_plan
+
+    model = create_model("unet", base=4, depth=3).eval()
+    wio.save(model, tmp_path, name="unet", extra={"max_side": 2048})
+    plain = create_segmenter("unet", weights=str(tmp_path), runtime="torch")
+    darkening = create_segmenter("unet", weights=str(tmp_path), runtime="torch", map_darken_ink=True)
+    seen = []
+    real = darkening._predict_all
+    darkening._predict_all = lambda rgbs, batch, flips: (seen.extend(float(r.min()) for r in rgbs)
+                                                         or real(rgbs, batch, flips=flips))
+    black = level_paper(generate_plan("residential", seed=3).image)
+    faint = (255 - (255 - black.astype(np.float32)) * 0.3).astype(np.uint8)
+    darkening.map_classes(faint), darkening.segment(faint)
+    assert seen[0] < 60 < 150 < seen[1]  # the map's input darkened, the pixels' as drawn
+    assert darkening.map_key(black) == plain.map_key(black) and darkening.map_key(faint) != plain.map_key(faint)
+    with pytest.raises(ConfigError, match="map_darken_ink"):
+        create_segmenter("unet", weights=str(tmp_path), map_darken_ink="yes").map_classes(black)
+
+
 def test_segmenters_of_the_same_weights_share_one_loaded_network(tmp_path):
     """A segmenter told to share another's network (auto's candidates) runs on that one's model and
     makes the maps it would make on its own; other weights are not shared."""

@@ -115,3 +115,15 @@ def test_a_cad_export_in_light_lines_on_transparent_paper_reads_dark_on_white(da
     assert np.median(lum) == 255 and 0.001 < (lum < 100).mean() < 0.05
     walls = create_segmenter("unet").segment(rgb) == 1  # the outer wall: two lines 30 px apart
     assert walls.mean() > 0.03  # 0.038; put on white, 0.026
+
+
+def test_a_scan_drawn_in_light_grey_keeps_its_rooms_apart(data_dir, default_pipeline):
+    """real-dev's cubi2 (a CubiCasa-style scan whose darkest strokes are light grey, 166 of 255): read
+    as it is, the network finds almost no walls and the map is three spaces, the living room (OH)
+    outside every one. Auto's candidate that reads it with its ink darkened (``map_darken_ink``) makes
+    the map kept: five rooms named on the plan are each their own space (points placed by hand on their
+    names; the kitchen still joins the hall). The plan prompted the rule: a regression test."""
+    names = {"OH": (300, 130), "MH": (1190, 735), "WC": (745, 555), "VH": (740, 645), "PH": (875, 215)}
+    result = default_pipeline.run(data_dir / "real-dev" / "cubicasa-style" / "cubi2.png")
+    spaces = {name: int(result.rooms[y, x]) for name, (x, y) in names.items()}
+    assert 0 not in spaces.values() and len(set(spaces.values())) == len(names), spaces

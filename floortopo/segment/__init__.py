@@ -14,14 +14,14 @@ ENTRY_POINT_GROUP = "floortopo.segmenters"
 
 #: name -> (import string, description, weights file or None); metadata here so listing is cheap
 _NEURAL = "floortopo.segment.neural.segmenter:"
-_NEURAL_PARAMS = ["weights", "runtime", "tile", "overlap", "flips", "map_min_side", "map_max_side"]
+_NEURAL_PARAMS = ["weights", "runtime", "tile", "overlap", "flips", "map_min_side", "map_max_side", "map_darken_ink"]
 BUILTIN = {
     "classical": ("floortopo.segment.classical:ClassicalSegmenter",
                   "Classical CV: ink binarisation, wall-thickness filters, gap bridging for doors, "
                   "window symbols told apart. Needs no weights.", None),
-    "auto": ("floortopo.segment.auto:AutoSegmenter", "Runs classical and unet (unet at more than one size) "
-             "and keeps the map that holds together best (the most spaces joined by doors); "
-             "its pixels are unet's.", None),
+    "auto": ("floortopo.segment.auto:AutoSegmenter", "Runs classical and unet (unet at more than one size, "
+             "and with faint ink darkened) and keeps the map that holds together best (the most spaces "
+             "joined by doors); its pixels are unet's.", None),
     "cefrn": (_NEURAL + "CEFRNSegmenter", "CEFRN (torch; 4.40 M parameters).", "cefrn"),
     "unet": (_NEURAL + "UNetSegmenter", "Light U-Net (torch; 1.96 M parameters), trained on R3D, CVC-FP and "
                                         "varied synthetic drawing styles.", "unet"),

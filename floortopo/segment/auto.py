@@ -13,7 +13,10 @@ The network also runs at other sizes, since no one size reads every plan best: l
 at 1300 px a side as well as at the network's 2048, small plans at 1000 px as well as at its 800
 (``map_max_side``, ``map_min_side``). Chosen on tuning plans (``benchmarks/auto_candidates.py``,
 ``benchmarks/results/auto_candidates.md``): 61 CVC-FP training-family plans rooms 67.8 -> 71.7 %,
-58 R3D train plans 83.7 -> 86.6 %.
+58 R3D train plans 83.7 -> 86.6 %. A plan whose ink is faint at the working size (a light grey scan;
+hairlines of a large CAD plan brought down to 2048 px) is also read with its ink darkened
+(``map_darken_ink``): on the synthetic tuning plans it changes little (rooms 95.9 -> 96.0 %, kept on 2
+of 36), on real-dev's light grey CubiCasa scan it makes the map.
 
 Pixels (``segment``) are another matter: on every tuning set the network's pixels beat classical's,
 at the 512 protocol and at native size, even on plans where classical's map is the better one (a
@@ -29,9 +32,11 @@ from ..errors import ConfigError
 from .base import Segmenter
 
 
-#: classical first (exact on the drawings it knows), then unet at its own map size, and unet with large
-#: plans read at 1300 px and small ones at 1000 px (within those sizes their maps are unet's own and made once)
-CANDIDATES = ("classical", "unet", ("unet", {"map_max_side": 1300}), ("unet", {"map_min_side": 1000}))
+#: classical first (exact on the drawings it knows), then unet at its own map size, unet with large
+#: plans read at 1300 px and small ones at 1000 px, and unet with faint ink darkened (where a candidate's
+#: map would be unet's own, as within those sizes and on plans drawn in dark ink, it is made once)
+CANDIDATES = ("classical", "unet", ("unet", {"map_max_side": 1300}), ("unet", {"map_min_side": 1000}),
+              ("unet", {"map_darken_ink": True}))
 
 
 class AutoSegmenter(Segmenter):
@@ -53,8 +58,8 @@ class AutoSegmenter(Segmenter):
     """
 
     name = "auto"
-    description = ("Runs classical and unet (unet at more than one size) and keeps the map that holds together "
-                   "best; pixels are unet's.")
+    description = ("Runs classical and unet (unet at more than one size, and with faint ink darkened) and keeps "
+                   "the map that holds together best; pixels are unet's.")
 
     def __init__(self, *, candidates: tuple = CANDIDATES, margin: float = 0.1, isolated_weight: float = 0.5,
                  lumped_weight: float = 1.0, pixels: str | None = "unet"):

@@ -37,12 +37,16 @@ class NeuralSegmenter(Segmenter):
         to it, and over ``map_max_side`` down to it, before the network; defaults: the weights'
         ``map_min_side`` (none: no minimum) and ``max_side``, the resolution they were trained at.
         Pixels (:meth:`segment`) are read at the plan's size within the weights' ``max_side``.
+    map_darken_ink : bool
+        For maps, a plan whose ink is faint at that size (:func:`~floortopo.imageio.faint_ink`) has it
+        darkened first (:func:`~floortopo.imageio.darken_ink`).
     """
 
     model_name = ""
 
     def __init__(self, *, weights=None, runtime: str = "auto", tile: int | None = None, overlap: int = 64,
-                 flips: int | None = None, map_min_side: int | None = None, map_max_side: int | None = None):
+                 flips: int | None = None, map_min_side: int | None = None, map_max_side: int | None = None,
+                 map_darken_ink: bool = False):
         self.weights = weights
         self.runtime = runtime
         self.tile = tile
@@ -50,6 +54,7 @@ class NeuralSegmenter(Segmenter):
         self.flips = flips
         self.map_min_side = map_min_side
         self.map_max_side = map_max_side
+        self.map_darken_ink = map_darken_ink
         self._model = self._config = self._session = None
         self._network_of = None  # a segmenter whose loaded network and ONNX session this one runs on
 
@@ -99,7 +104,7 @@ class NeuralSegmenter(Segmenter):
         (which falls back on ``class_bias``)."""
         import cv2
 
-        from ...imageio import level_paper
+        from ...imageio import darken_ink, level_paper
 
         self._check()
         _, config = self._load()
@@ -108,6 +113,8 @@ class NeuralSegmenter(Segmenter):
             small = [cv2.resize(rgb, (512, 512), interpolation=cv2.INTER_AREA) for rgb in rgbs]
         else:
             small = [_working_size(rgb, *self._side_limits(for_map)) for rgb in rgbs]
+        if for_map and self.map_darken_ink:
+            small = [darken_ink(rgb) for rgb in small]
         out = []
         for rgb, probs in zip(rgbs, self._predict_all(small, batch, flips=self._flips(for_map))):
             h, w = rgb.shape[:2]
@@ -132,7 +139,15 @@ class NeuralSegmenter(Segmenter):
         side = (512, 512) if config.get("input_mode") == "resize512" else \
             _working_shape(rgb.shape[:2], *self._side_limits(True))
         return (type(self).__name__, str(self.weights), self.runtime, self._tile_size(), self.overlap,
-                self._flips(True), side)
+                self._flips(True), side, self._darkens(rgb))
+
+    def _darkens(self, rgb: np.ndarray) -> bool:
+        """Whether this segmenter's map of ``rgb`` is made from it with its faint ink darkened."""
+        from ...imageio import faint_ink, level_paper
+
+        if not self.map_darken_ink:
+            return False
+        return faint_ink(level_paper(_working_size(rgb, *self._side_limits(True)))) is not None
 
     def _check(self) -> None:
         if self.runtime not in RUNTIMES:
@@ -140,6 +155,9 @@ class NeuralSegmenter(Segmenter):
                               f"Got {self.runtime!r} instead.")
         check_positive(type(self).__name__, tile=self.tile, map_min_side=self.map_min_side,
                        map_max_side=self.map_max_side)
+        if not isinstance(self.map_darken_ink, bool):
+            raise ConfigError(f"The 'map_darken_ink' parameter of {type(self).__name__} must be true or false. "
+                              f"Got {self.map_darken_ink!r} instead.")
         if self.flips is not None and self.flips not in FLIPS:
             raise ConfigError(f"The 'flips' parameter of {type(self).__name__} must be one of {sorted(FLIPS)}. "
                               f"Got {self.flips!r} instead.")
