@@ -102,17 +102,11 @@ class NeuralSegmenter(Segmenter):
     def _segment_all(self, rgbs: list, batch: int, *, for_map: bool = False) -> list[np.ndarray]:
         """Class maps decided with the weights' ``class_bias``, or ``for_map`` with their ``map_bias``
         (which falls back on ``class_bias``)."""
-        import cv2
-
         from ...imageio import darken_ink, level_paper
 
         self._check()
-        _, config = self._load()
         rgbs = [level_paper(rgb) for rgb in rgbs]  # as in training
-        if config.get("input_mode") == "resize512":
-            small = [cv2.resize(rgb, (512, 512), interpolation=cv2.INTER_AREA) for rgb in rgbs]
-        else:
-            small = [_working_size(rgb, *self._side_limits(for_map)) for rgb in rgbs]
+        small = [self._working_image(rgb, for_map) for rgb in rgbs]
         if for_map and self.map_darken_ink:
             small = [darken_ink(rgb) for rgb in small]
         out = []
@@ -122,6 +116,15 @@ class NeuralSegmenter(Segmenter):
                 probs = _resized(probs, h, w)
             out.append(self._decide(probs, "map_bias" if for_map else "class_bias"))
         return out
+
+    def _working_image(self, rgb: np.ndarray, for_map: bool) -> np.ndarray:
+        """``rgb`` at the size the network reads it: 512 x 512 for weights trained so, else with its
+        longer side within :meth:`_side_limits`."""
+        import cv2
+
+        if self._load()[1].get("input_mode") == "resize512":
+            return cv2.resize(rgb, (512, 512), interpolation=cv2.INTER_AREA)
+        return _working_size(rgb, *self._side_limits(for_map))
 
     def _side_limits(self, for_map: bool) -> tuple:
         """(min_side, max_side) a plan's longer side is brought within before the network: the
@@ -147,7 +150,7 @@ class NeuralSegmenter(Segmenter):
 
         if not self.map_darken_ink:
             return False
-        return faint_ink(level_paper(_working_size(rgb, *self._side_limits(True)))) is not None
+        return faint_ink(level_paper(self._working_image(rgb, True))) is not None
 
     def _check(self) -> None:
         if self.runtime not in RUNTIMES:
