@@ -814,6 +814,25 @@ def test_building_footprint_closes_a_wide_gap_in_a_thin_outer_wall():
     assert not enclosing_footprint(b, 36)[:90].any()  # and the outside stays outside
 
 
+def test_a_large_scan_seeks_its_footprint_radius_brought_down_and_draws_it_at_full_size():
+    """The plan above drawn three times larger (2700 px, over SEARCH_SIDE): the radius is sought on
+    the barrier brought down, and the silhouette of the radius it finds (twice the first, as at the
+    plan's own size) is drawn at full size."""
+    import cv2
+
+    from floortopo.graph.rooms import SEARCH_SIDE, building_footprint, enclosing_footprint
+
+    b = np.zeros((800, 900), np.uint8)
+    b[100:106, 100:800] = b[700:706, 100:800] = 1
+    b[100:706, 100:106] = b[100:706, 794:800] = 1
+    b[300:450, 100:106] = 0
+    large = cv2.resize(b, (2700, 2400), interpolation=cv2.INTER_NEAREST) > 0
+    assert max(large.shape) > SEARCH_SIDE
+    found = enclosing_footprint(large, 108)
+    assert np.array_equal(found, building_footprint(large, 216))
+    assert found[330:2100, 330:2370].mean() > 0.97 and not found[:270].any()
+
+
 def test_corridors_scored_as_rooms_against_truth_without_corridors():
     """R3D and CVC-FP truth calls every enclosed space a room: a corridor found counts as that room."""
     from floortopo.evaluate import corridors_as_rooms, score_maps

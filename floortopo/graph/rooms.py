@@ -19,6 +19,10 @@ class Region:
     small: bool = False  # below the room floors, kept provisionally (see label_rooms' ``provisional``)
 
 
+#: the longest side the radius of :func:`enclosing_footprint` is sought at
+SEARCH_SIDE = 2048
+
+
 def building_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
     """The building's silhouette: walls and openings closed over gaps up to ~``radius`` px, holes filled.
 
@@ -48,8 +52,11 @@ def building_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
         # outer wall: a ring of free space there would join a corridor through its entrance to the
         # outside, so the silhouette is pulled in by f (the walls themselves stay in it)
         inside = cv2.resize(inside, (w, h), interpolation=cv2.INTER_NEAREST)
-        inside = cv2.erode(inside, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * f + 1,) * 2),
-                           borderType=cv2.BORDER_CONSTANT, borderValue=0)
+        # eroded by a disc of radius f, read off the distance to the nearest pixel outside (the frame
+        # stands for the paper's edge): linear in pixels, where an f px kernel's erosion costs f times
+        # that (20 s for a 65 MP sheet's f of 120); the quarter pixel matches OpenCV's elliptic kernel,
+        # which reaches that far beyond f (its 5 x 5 holds (1, 2), 2.24 px out)
+        inside = cv2.distanceTransform(framed(inside, 1), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)[1:-1, 1:-1] > f + 0.25
     return (inside > 0) | barrier
 
 
@@ -79,22 +86,29 @@ def enclosing_footprint(barrier: np.ndarray, radius: int, *, min_inside: float =
     A segmentation that misses a stretch of outer wall wider than ``radius`` (a bay, an entrance
     drawn open, a run of windows read as background) leaves the silhouette open, and every room
     then counts as outside; the radius grows until the building closes. A building that is not
-    convex (an L, a courtyard) still fills half its hull's free space or more at the first radius."""
+    convex (an L, a courtyard) still fills half its hull's free space or more at the first radius.
+
+    The radius is sought on the barrier brought within :data:`SEARCH_SIDE` px (its silhouette is
+    coarse anyway) and the chosen one's silhouette drawn at full size: at full size each try of a
+    large scan's radius costs seconds."""
     import cv2
 
-    footprint = building_footprint(barrier, radius)
     if not barrier.any():
-        return footprint
-    pts = cv2.findNonZero(barrier.astype(np.uint8))
-    hull = np.zeros(barrier.shape, np.uint8)
+        return building_footprint(barrier, radius)
+    g = -(-max(barrier.shape) // SEARCH_SIDE)
+    probe = barrier if g == 1 else cv2.resize(barrier.astype(np.uint8) * np.uint8(255), None, fx=1 / g, fy=1 / g,
+                                              interpolation=cv2.INTER_AREA) > 0  # a hairline stays
+    pts = cv2.findNonZero(probe.astype(np.uint8))
+    hull = np.zeros(probe.shape, np.uint8)
     cv2.fillConvexPoly(hull, cv2.convexHull(pts), 1)
-    within = (hull > 0) & ~barrier
+    within = (hull > 0) & ~probe
     total = int(within.sum())
     limit = max(radius, int(0.1 * max(barrier.shape)))
+    footprint = building_footprint(probe, max(1, radius // g))
     while total and (footprint & within).sum() < min_inside * total and radius < limit:
         radius = min(limit, 2 * radius)
-        footprint = building_footprint(barrier, radius)
-    return footprint
+        footprint = building_footprint(probe, max(1, radius // g))
+    return footprint if g == 1 else building_footprint(barrier, radius)
 
 
 def sheet_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
