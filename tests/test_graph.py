@@ -224,6 +224,27 @@ def test_rooms_run_together_through_a_doorway_wide_opening_are_split_and_joined_
     assert len(one.map.nodes_of("room") + one.map.nodes_of("corridor")) == 1
 
 
+def test_a_space_over_the_neck_box_is_split_at_a_coarser_grain_and_loses_no_pixel(monkeypatch):
+    """The two rooms above drawn four times larger, with the neck box made small enough that their
+    joined space is parted at a quarter of its size (as an open-plan floor of a 65 MP sheet is): the
+    same two rooms and passage, every pixel of the space in one of them."""
+    import cv2
+
+    from floortopo.graph import rooms
+
+    m = cv2.resize(rooms_through_an_opening(24), None, fx=4, fy=4, interpolation=cv2.INTER_NEAREST)
+    monkeypatch.setattr(rooms, "NECK_BOX", 50_000)
+    topo = build_map(m)
+    left, right = topo.rooms[320, 240], topo.rooms[320, 880]
+    assert 0 not in (left, right) and left != right
+    assert len(topo.map.nodes_of("room") + topo.map.nodes_of("corridor")) == 2
+    inside = np.zeros(m.shape, bool)
+    inside[60:582, 60:590] = inside[60:582, 610:1142] = inside[290:370, 590:610] = True
+    assert np.isin(topo.rooms[inside], [left, right]).all()
+    passage, = [n for n in topo.map.nodes_of("opening") if n["type"] == "passage"]
+    assert 584 <= passage["x"] <= 616 and 280 <= passage["y"] <= 376 and 80 <= passage["width"] <= 112
+
+
 def test_a_room_round_a_desk_is_one_room_but_two_breaks_in_one_wall_still_split():
     """A desk (a closed outline 30 px thick) in the middle of one room leaves a doorway-wide gap on
     either side of it: the two halves meet on both sides, so it is one room round the desk. Two

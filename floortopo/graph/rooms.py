@@ -217,13 +217,15 @@ def split_at_necks(labels: np.ndarray, regions: list, *, neck: float, ratio: flo
         x, y, w, h = reg.bbox
         view = labels[y:y + h, x:x + w]
         mine = view == reg.label
-        dist = cv2.distanceTransform(np.pad(mine, 1).astype(np.uint8), cv2.DIST_L2, 5)[1:-1, 1:-1]
-        n, cores = cv2.connectedComponents((dist > half).astype(np.uint8), connectivity=8)
-        basins = _neck_basins(dist, mine, cores, n, ratio * half, min_area) if n > 2 else None
-        cut_lines = _basin_cuts(basins) if basins is not None else []
-        if basins is not None and any(pieces > 1 for *_, pieces in cut_lines):
-            basins = _joined_round_islands(basins, cut_lines, thickness)
-            cut_lines = _basin_cuts(basins) if basins is not None else []
+        # a space of a large sheet (an open-plan floor) is parted at a coarser grain: the watershed
+        # holds some 30 bytes a pixel of the space's box, 2 GB for a 65 MP sheet's one floor
+        grain = max(1, int(np.ceil((w * h / NECK_BOX) ** 0.5)))
+        basins, cut_lines = _neck_parts(mine if grain == 1 else _coarse(mine, grain), half / grain,
+                                        ratio, min_area / grain ** 2, thickness / grain)
+        if basins is not None and grain > 1:
+            basins, cut_lines = _fine(basins, mine, grain), [
+                (a, b, (grain * (cx + 0.5), grain * (cy + 0.5)), grain * width, pieces)
+                for a, b, (cx, cy), width, pieces in cut_lines]
         if basins is None:
             out.append(reg)
             continue
@@ -237,6 +239,54 @@ def split_at_necks(labels: np.ndarray, regions: list, *, neck: float, ratio: flo
             out.append(describe_region(labels, int(new[k]), box))
         cuts.extend((int(new[a]), int(new[b]), (cx + x, cy + y), width) for a, b, (cx, cy), width, _ in cut_lines)
     return out, cuts
+
+
+#: the largest box (px) of a space that split_at_necks parts at full size
+NECK_BOX = 16_000_000
+
+
+def _neck_parts(mine: np.ndarray, half: float, ratio: float, min_area: float, thickness: float):
+    """(basins or None, their cut lines) of one space's mask: see :func:`split_at_necks`."""
+    import cv2
+
+    dist = cv2.distanceTransform(np.pad(mine, 1).astype(np.uint8), cv2.DIST_L2, 5)[1:-1, 1:-1]
+    n, cores = cv2.connectedComponents((dist > half).astype(np.uint8), connectivity=8)
+    basins = _neck_basins(dist, mine, cores, n, ratio * half, min_area) if n > 2 else None
+    cut_lines = _basin_cuts(basins) if basins is not None else []
+    if basins is not None and any(pieces > 1 for *_, pieces in cut_lines):
+        basins = _joined_round_islands(basins, cut_lines, thickness)
+        cut_lines = _basin_cuts(basins) if basins is not None else []
+    return basins, cut_lines
+
+
+def _coarse(mine: np.ndarray, grain: int) -> np.ndarray:
+    """``mine`` at 1/``grain`` of its size: a cell is in the space where most of it is."""
+    import cv2
+
+    h, w = mine.shape
+    return cv2.resize(mine.astype(np.uint8) * np.uint8(255), (max(1, w // grain), max(1, h // grain)),
+                      interpolation=cv2.INTER_AREA) > 127
+
+
+def _fine(basins: np.ndarray, mine: np.ndarray, grain: int) -> np.ndarray:
+    """Coarse ``basins`` brought back to ``mine``'s size: each pixel of the space takes its cell's
+    basin, or where the cell fell outside the space (its edge, a sliver) the nearest basin's
+    within a few cells (grown into the space a cell at a time), else basin 1."""
+    import cv2
+
+    h, w = mine.shape
+    big = np.zeros((h, w), np.float32)  # float: cv2's dilation has no int32 (labels are exact to 2^24)
+    up = np.repeat(np.repeat(basins.astype(np.float32), grain, 0), grain, 1)[:h, :w]
+    big[:up.shape[0], :up.shape[1]] = up
+    big[~mine] = 0
+    kernel = np.ones((3, 3), np.uint8)
+    for _ in range(2 * grain + 2):
+        gap = mine & (big == 0)
+        if not gap.any():
+            break
+        big[gap] = cv2.dilate(big, kernel)[gap]
+    big[mine & (big == 0)] = 1
+    return big.astype(np.int32)
 
 
 def _neck_basins(dist, mine, cores, n: int, min_peak: float, min_area: float):
