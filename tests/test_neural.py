@@ -511,3 +511,14 @@ def test_maps_are_built_on_the_map_bias_decision(tmp_path, monkeypatch):
     np.testing.assert_array_equal(seg.map_classes(plan), wall_favoured)
     assert (wall_favoured[:, :32] == 1).all() and (wall_favoured[:, 32:] == 2).all()
     np.testing.assert_array_equal(seg.segment(plan), probs.argmax(0))
+
+
+def test_class_argmax_is_numpys_argmax_in_one_byte_a_pixel():
+    """Ties go to the first class, as numpy's; the answer is uint8 (a 65 MP sheet's int64 argmax is 0.5 GB)."""
+    from floortopo.segment.neural.segmenter import _class_argmax
+
+    scores = np.random.default_rng(3).random((3, 60, 40)).astype(np.float32)
+    scores[1, :10] = scores[0, :10]  # wall ties background
+    scores[2, 5:15] = scores[1, 5:15]  # door ties wall
+    got = _class_argmax(scores)
+    assert got.dtype == np.uint8 and np.array_equal(got, scores.argmax(0))

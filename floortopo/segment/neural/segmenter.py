@@ -182,10 +182,10 @@ class NeuralSegmenter(Segmenter):
         config = self._load()[1]
         bias = config.get(bias_key, config.get("class_bias"))
         if not bias:
-            return probs.argmax(0).astype(np.uint8)
+            return _class_argmax(probs)
         logp = np.log(np.clip(probs, 1e-6, 1.0, out=probs), out=probs)  # in place: a 40 MP plan's are 0.5 GB
         logp += np.asarray(bias, np.float32)[:, None, None]
-        return logp.argmax(0).astype(np.uint8)
+        return _class_argmax(logp)
 
     def _tile_size(self) -> int:
         """The tile (the weights' own unless given), capped where the exported ONNX graph has no
@@ -251,6 +251,18 @@ class NeuralSegmenter(Segmenter):
         if owner._session is None:
             owner._session = onnx_session(owner._load()[0])
         return owner._session.run(None, {"image": batch})[0]
+
+
+def _class_argmax(scores: np.ndarray) -> np.ndarray:
+    """(H, W) uint8: the first class of highest score, as ``scores.argmax(0)``, whose int64 answer is
+    8 bytes a pixel (0.5 GB for a 65 MP sheet) where this holds 5."""
+    out = np.zeros(scores.shape[1:], np.uint8)
+    best = scores[0].copy()
+    for c in range(1, scores.shape[0]):
+        wins = scores[c] > best
+        out[wins] = c
+        np.maximum(best, scores[c], out=best)
+    return out
 
 
 def _working_size(rgb: np.ndarray, min_side: int | None, max_side: int | None) -> np.ndarray:
