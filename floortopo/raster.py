@@ -107,6 +107,16 @@ def sheet_groups(mask: np.ndarray) -> tuple[np.ndarray, list]:
     return labels, plans if len(plans) > 1 else []
 
 
+def shrunk(mask: np.ndarray, scale: float) -> np.ndarray:
+    """``mask`` brought down by ``scale`` (fx = fy) by area averages of 0/255, a cell set where any of
+    it is: a one-pixel line, which nearest pixels would mostly skip, stays (uint8, not float: a 42 MP
+    scan's mask is 42 MB so, 168 MB as float)."""
+    import cv2
+
+    return cv2.resize(np.asarray(mask).astype(np.uint8) * np.uint8(255), None, fx=scale, fy=scale,
+                      interpolation=cv2.INTER_AREA) > 0
+
+
 def framed(image: np.ndarray, width: int = 1) -> np.ndarray:
     """``image`` inside a frame of zeros ``width`` px wide: ``np.pad``'s answer, in a fraction of its
     time (it costs tens of microseconds a call, and the graph stages frame every region)."""

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..raster import border_labels, framed, ridge_width, sheet_groups
+from ..raster import border_labels, framed, ridge_width, sheet_groups, shrunk
 
 
 @dataclass
@@ -96,8 +96,7 @@ def enclosing_footprint(barrier: np.ndarray, radius: int, *, min_inside: float =
     if not barrier.any():
         return building_footprint(barrier, radius)
     g = -(-max(barrier.shape) // SEARCH_SIDE)
-    probe = barrier if g == 1 else cv2.resize(barrier.astype(np.uint8) * np.uint8(255), None, fx=1 / g, fy=1 / g,
-                                              interpolation=cv2.INTER_AREA) > 0  # a hairline stays
+    probe = barrier if g == 1 else shrunk(barrier, 1 / g)
     pts = cv2.findNonZero(probe.astype(np.uint8))
     hull = np.zeros(probe.shape, np.uint8)
     cv2.fillConvexPoly(hull, cv2.convexHull(pts), 1)
@@ -119,11 +118,7 @@ def sheet_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
     (its text, its dimension lines). A sheet of one building gets :func:`enclosing_footprint` itself."""
     import cv2
 
-    scale = min(1.0, 512 / max(barrier.shape))
-    # area averages of 0/255: a one-pixel wall, which nearest pixels would mostly skip, stays (uint8, not
-    # float: a 42 MP scan's barrier is 42 MB so, 168 MB as float)
-    small = cv2.resize(barrier.astype(np.uint8) * np.uint8(255), None, fx=scale, fy=scale,
-                       interpolation=cv2.INTER_AREA) > 0
+    small = shrunk(barrier, min(1.0, 512 / max(barrier.shape)))
     groups, buildings = sheet_groups(small)
     if not buildings:
         return enclosing_footprint(barrier, radius)
