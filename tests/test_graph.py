@@ -107,6 +107,30 @@ def test_a_door_crack_far_narrower_than_the_plans_doors_is_no_door_unless_it_is_
     assert len(build_map(m, options=GraphOptions(min_door_share=0)).map.nodes_of("door")) == 5
 
 
+def test_a_door_marked_beside_an_unbroken_wall_is_the_way_into_the_room_behind_it_but_a_fixture_is_not():
+    """Four rooms in a row. The first three are joined by doors in their walls; the last room's door
+    is drawn on an unbroken wall line, so the network marks it as a bump on its swing side, in the
+    third room against the wall: it joins the two. A washbasin marked the same way against the wall
+    between the first two rooms, which a door joins already, and a thin smear along that wall in
+    the last room are no doors."""
+    m = np.zeros((120, 380), np.uint8)
+    m[10:14, 10:370] = WALL
+    m[106:110, 10:370] = WALL
+    for x in (10, 98, 186, 274, 366):
+        m[10:110, x:x + 4] = WALL
+    m[50:75, 98:102] = m[50:75, 186:190] = DOOR
+    m[40:64, 264:274] = DOOR  # the last room's door, on the third room's side of the wall
+    m[80:96, 88:98] = DOOR  # a washbasin against the first partition
+    m[70:95, 278:281] = DOOR  # a smear along the same wall in the last room, 3 px deep
+    fmap = build_map(m).map
+    doors = fmap.nodes_of("door")
+    assert len(fmap.nodes_of("room")) == 4 and len(doors) == 3
+    marked = [d for d in doors if 264 <= d["x"] < 274 and 40 <= d["y"] < 64]
+    assert len(marked) == 1 and len(set(marked[0]["rooms"])) == 2
+    assert len(fmap.to_networkx().edges(marked[0]["id"])) == 2  # the last room has its way in
+    assert len(build_map(m, options=GraphOptions(through_wall=0)).map.nodes_of("door")) == 2
+
+
 def test_a_door_split_in_two_is_one_door_but_two_doors_a_room_apart_are_two():
     """Four rooms in a row joined by 25 px doors: the first door is split by a 2 px wall stroke (a
     leaf line the network kept) into two pieces, one door (the wider piece); the last partition has

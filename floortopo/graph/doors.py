@@ -17,6 +17,7 @@ class DoorRegion:
     kind: str  # "door", "opening", or "stray" (joins nothing: its pixels belong to its one room)
     type: str | None = None  # for openings: "window", "entrance" or "passage" (between two parts of a split space)
     pixels: tuple = ()  # (y0, x0, bool crop) of the region, so a stage can fill it in
+    across: bool = False  # a door found through the wall it lies against (see find_doors)
 
 
 def add_door_node(fmap, door: DoorRegion, room_id, *, opening_type: str | None = None) -> str:
@@ -32,8 +33,14 @@ def add_door_node(fmap, door: DoorRegion, room_id, *, opening_type: str | None =
     return nid
 
 
+#: a door mark on a wall's swing side is a bump at least this deep for its width; a network's smear
+#: along a wall's face is thinner
+BUMP_DEPTH = 0.3
+
+
 def find_doors(door, window, rooms: np.ndarray, outside: np.ndarray, *,
-               ring: int = 2, min_contact: int = 2) -> list[DoorRegion]:
+               ring: int = 2, min_contact: int = 2, wall: np.ndarray | None = None,
+               reach: int = 0) -> list[DoorRegion]:
     """Each opening region's boundary pixels look up the room labels next to it.
 
     ``door`` and ``window`` are (H, W) bool masks, or their :class:`~floortopo.raster.Parts` when
@@ -42,7 +49,11 @@ def find_doors(door, window, rooms: np.ndarray, outside: np.ndarray, *,
     A region touching two rooms is a door between the two with most contact; one touching a
     room and the outside is an exterior opening (window if segmented as one, else entrance).
     A region with one room on every side is returned as ``kind="stray"`` (the caller gives its
-    pixels to that room); regions touching none are dropped.
+    pixels to that room); regions touching none are dropped. Given the ``wall`` mask and a
+    ``reach`` (px), such a region pressed against a wall is first looked through it: a door drawn
+    as a swing on an unbroken wall line is marked by a network on its swing side, so it touches
+    one room and the wall, and the room it opens into lies across that wall (see
+    :func:`_across_wall`).
     """
     import cv2
 
@@ -80,5 +91,35 @@ def find_doors(door, window, rooms: np.ndarray, outside: np.ndarray, *,
                 kind = "window" if is_window else "entrance"
                 out.append(DoorRegion(centre, width, (int(ids[0]),), "opening", kind, pixels))
             elif len(ids) == 1:  # the same space on every side: a band that does not divide anything
-                out.append(DoorRegion(centre, width, (int(ids[0]),), "stray", None, pixels))
+                bump = reach > 0 and wall is not None and min(a, b) >= BUMP_DEPTH * width
+                other = _across_wall(labels, i, (x, y, w, h), wall, rooms, int(ids[0]), reach,
+                                     max(min_contact, 0.4 * width)) if bump else None
+                if other is None:
+                    out.append(DoorRegion(centre, width, (int(ids[0]),), "stray", None, pixels))
+                else:
+                    out.append(DoorRegion(centre, width, (int(ids[0]), other), "door", None, pixels, across=True))
     return out
+
+
+def _across_wall(labels: np.ndarray, index: int, box: tuple, wall: np.ndarray, rooms: np.ndarray, own: int,
+                 reach: int, min_contact: float) -> int | None:
+    """The room that door region ``index`` of ``labels`` (in ``box``, room ``own`` round it) reaches
+    through the wall it lies against, within ``reach`` px of wall, touching at least ``min_contact``
+    px of it; None when there is none (a blot inside a room, or a wall thicker than ``reach``)."""
+    import cv2
+
+    x, y, w, h = box
+    pad = reach + 2
+    y0, x0 = max(0, y - pad), max(0, x - pad)
+    sl = (slice(y0, y + h + pad), slice(x0, x + w + pad))
+    region = labels[sl] == index
+    passable = (wall[sl] | region).astype(np.uint8)
+    through = region.astype(np.uint8)
+    kernel = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
+    for _ in range(reach):  # grown through wall pixels only
+        through = cv2.dilate(through, kernel) & passable
+    edge = (cv2.dilate(through, kernel) > 0) & (through == 0)
+    counts = np.bincount(rooms[sl][edge], minlength=own + 1)
+    counts[0] = counts[own] = 0
+    best = int(np.argmax(counts))
+    return best if counts[best] >= min_contact else None

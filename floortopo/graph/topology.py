@@ -78,6 +78,16 @@ class GraphOptions:
     # each): 58 R3D train plans 14.7 -> 13.3 %, 12 CVC-FP training-family plans 83.8 -> 80.8 %,
     # synthetic 4.6 -> 4.4 %; 0.6: R3D 13.9 %; 1.3: R3D 12.4 % but doors found 84.8 -> 84.2 %
     twin_reach: float = 0.9
+    # a door region with one room on every side that lies against a wall, and reaches another room
+    # through at most through_wall wall thicknesses of it, joins the two: the network marks a door
+    # drawn as a swing on an unbroken wall line on its swing side (see find_doors; 0: off), if it is
+    # at least through_share of the median in-wall door wide and no other doors join its rooms (see
+    # _across_kept). Tuning plans, auto maps: varied seed 5000's first 30 doors 82.8 -> 84.7 % (those
+    # drawn on the wall line 58.7 -> 68.3 %), door FP the same, one room more; R3D train's 58, the
+    # synthetic 36 and CVC-FP's first 12 the same to the last door. Without the two conditions: R3D
+    # door FP 13.3 -> 16.0 % (washbasins against walls), synthetic 4.7 -> 5.3 %
+    through_wall: float = 1.5
+    through_share: float = 0.6
     min_elongation: float = 4.0  # corridor shape rule
     min_doors: int = 3
     corner_angle: float = 40.0  # degrees of turn that make a corridor corner
@@ -120,13 +130,17 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
                                        thickness=masks.thickness)
     outside = masks.free & ~footprint
     lap("rooms")
-    doors = find_doors(masks.door_parts, masks.window_parts, labels, outside)
-    specks = doorless_small_rooms(regions, doors, door_area=options.closet_door_area)
+    reach = int(np.ceil(options.through_wall * masks.thickness))
+    doors = find_doors(masks.door_parts, masks.window_parts, labels, outside, wall=masks.wall, reach=reach)
+    # a door found only through a wall (see _across_kept) makes no speck a closet: a blot beside a
+    # wall would give every pocket behind it a way in
+    specks = doorless_small_rooms(regions, [d for d in doors if not d.across], door_area=options.closet_door_area)
     if specks:  # the doors again, as they are without the specks
         labels[np.isin(labels, list(specks))] = 0
         regions = [r for r in regions if r.label not in specks]
-        doors = find_doors(masks.door_parts, masks.window_parts, labels, outside)
-    doors = _without_twins(_without_cracks(doors, options.min_door_share), options.twin_reach)
+        doors = find_doors(masks.door_parts, masks.window_parts, labels, outside, wall=masks.wall, reach=reach)
+    doors = _without_twins(_without_cracks(_across_kept(doors, options.through_share),
+                                           options.min_door_share), options.twin_reach)
     doors += _passages(cuts, doors)
     for d in doors:
         if d.kind == "stray":  # free space again, so a corridor's skeleton runs on through it
@@ -200,6 +214,27 @@ def _median_door_width(doors) -> float | None:
     """The median width of ``doors``' doors (not openings or strays); None where there is none."""
     widths = [d.width for d in doors if d.kind == "door"]
     return float(np.median(widths)) if widths else None
+
+
+def _across_kept(doors, share: float) -> list:
+    """``doors`` with each door found through a wall a stray again unless it is at least ``share``
+    of the median in-wall door's width and gives a way between two rooms that no chain of the other
+    doors joins: beside a wall a network also blots fixtures (a washbasin, a lift's cross), but a
+    door drawn on the wall line is the way into a room that has no other (widest first)."""
+    import networkx as nx
+
+    walled = [d for d in doors if d.kind == "door" and not d.across]
+    median = _median_door_width(walled)
+    least = share * median if median is not None else 0.0
+    ways = nx.Graph([d.rooms for d in walled])
+    kept = set()
+    for i in sorted((i for i, d in enumerate(doors) if d.across), key=lambda i: -doors[i].width):
+        a, b = doors[i].rooms
+        if doors[i].width >= least and not (ways.has_node(a) and ways.has_node(b) and nx.has_path(ways, a, b)):
+            kept.add(i)
+            ways.add_edge(a, b)
+    return [DoorRegion(d.centre, d.width, d.rooms[:1], "stray", None, d.pixels) if d.across and i not in kept
+            else d for i, d in enumerate(doors)]
 
 
 def _without_cracks(doors, share: float) -> list:
