@@ -230,7 +230,7 @@ def _across_kept(doors, share: float) -> list:
     kept = set()
     for i in sorted((i for i, d in enumerate(doors) if d.across), key=lambda i: -doors[i].width):
         a, b = doors[i].rooms
-        if doors[i].width >= least and not (ways.has_node(a) and ways.has_node(b) and nx.has_path(ways, a, b)):
+        if doors[i].width >= least and not _linked(ways, a, b):
             kept.add(i)
             ways.add_edge(a, b)
     return [DoorRegion(d.centre, d.width, d.rooms[:1], "stray", None, d.pixels) if d.across and i not in kept
@@ -250,11 +250,14 @@ def _without_cracks(doors, share: float) -> list:
     least = share * median
     cracks = {i for i, d in enumerate(doors) if d.kind == "door" and d.width < least}
     ways = nx.Graph([d.rooms for i, d in enumerate(doors) if i not in cracks and d.kind == "door"])
+    return [d for i, d in enumerate(doors) if i not in cracks or not _linked(ways, *d.rooms)]
 
-    def joined(a, b) -> bool:
-        return ways.has_node(a) and ways.has_node(b) and nx.has_path(ways, a, b)
 
-    return [d for i, d in enumerate(doors) if i not in cracks or not joined(*d.rooms)]
+def _linked(ways, a, b) -> bool:
+    """Whether a chain of the doors in ``ways`` (a networkx graph of rooms) joins rooms a and b."""
+    import networkx as nx
+
+    return ways.has_node(a) and ways.has_node(b) and nx.has_path(ways, a, b)
 
 
 def _without_twins(doors, reach: float) -> list:
