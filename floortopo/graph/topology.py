@@ -82,7 +82,7 @@ class GraphOptions:
     # through at most through_wall wall thicknesses of it, joins the two: the network marks a door
     # drawn as a swing on an unbroken wall line on its swing side (see find_doors; 0: off), if it is
     # at least through_share of the median in-wall door wide and no other doors join its rooms (see
-    # _across_kept). Tuning plans, auto maps: varied seed 5000's first 30 doors 82.8 -> 84.7 % (those
+    # _across_kept). Tuning plans, auto maps: varied seed 5000's first 30 doors 83.7 -> 85.7 % (those
     # drawn on the wall line 58.7 -> 68.3 %), door FP the same, one room more; R3D train's 58, the
     # synthetic 36 and CVC-FP's first 12 the same to the last door. Without the two conditions: R3D
     # door FP 13.3 -> 16.0 % (washbasins against walls), synthetic 4.7 -> 5.3 %
