@@ -211,6 +211,30 @@ def test_classical_finds_doors_whose_open_leaves_hide_a_jamb_and_closes_nothing_
     assert not (out[empty] == 2).any(), "a space with no door drawn across it was closed as a door"
 
 
+def _wide_doorways_plan():
+    """Three rooms (4-px walls) over a hall: a 110-px doorway with its leaf and swing arc drawn,
+    wider than the widest plain gap classical bridges (80 px here), and a plain gap as wide with
+    nothing beside it. Returns (image, door box, plain gap box)."""
+    import cv2
+
+    ink = np.zeros((400, 600), np.uint8)
+    ink[20:24, 20:580] = ink[376:380, 20:580] = ink[20:380, 20:24] = ink[20:380, 576:580] = 1
+    ink[200:204, 20:580] = 1  # the rooms' wall onto the hall
+    ink[20:200, 300:304] = 1
+    door, plain = (slice(200, 204), slice(100, 210)), (slice(200, 204), slice(380, 490))
+    ink[door] = ink[plain] = 0
+    ink[92:200, 100:102] = 1  # the leaf, open into the room, hinged at the gap's left end
+    cv2.ellipse(ink, (100, 201), (110, 110), 0, 270, 360, 1, 1)  # its swing
+    return _drawn(ink), door, plain
+
+
+def test_classical_bridges_a_doorway_wider_than_a_plain_gap_where_its_swing_is_drawn():
+    img, door, plain = _wide_doorways_plan()
+    out = create_segmenter("classical").segment(img)
+    assert (out[door] == 2).any(axis=0).mean() > 0.9, "the wide door with its swing drawn was missed"
+    assert not (out[plain] == 2).any(), "a gap as wide with no swing drawn beside it was closed as a door"
+
+
 def _corridor_rooms(t: int, *, top: int) -> np.ndarray:
     """A 300x420 wall mask, every wall ``t`` px thick: outer walls, a corridor whose walls start at
     rows ``top`` and 170, and room dividers every 100 px on both sides of it."""

@@ -6,8 +6,9 @@ Steps (each a function below):
 2. ``wall_mask``: keep ink that is as thick as the measured wall thickness, or long and straight
    (thin-line plans of public buildings); drop text, furniture, door leaves and arcs.
 3. ``bridge_gaps``: collinear wall ends facing each other across a gap of door/window size form an
-   opening band as thick as the wall; bands whose inside carries thin lines parallel to the wall
-   are windows, the rest doors (their swing arcs and leaves were removed with the non-walls).
+   opening band as thick as the wall (wider where a door's swing is drawn beside the gap); bands
+   whose inside carries thin lines parallel to the wall are windows, the rest doors (their swing
+   arcs and leaves were removed with the non-walls).
    First the sliding doors drawn in the line of a wall are taken back from the wall mask:
    ``inline_leaves`` finds leaves drawn darker than the wall, ``offset_leaves`` (thin walls) leaves
    drawn like the wall, by their shape.
@@ -24,13 +25,23 @@ from .base import Segmenter, check_positive
 from ..raster import border_labels, drop_small
 
 
+#: a gap up to this many times ``max_gap`` is still a doorway where its swing is drawn beside it (an
+#: arc as wide as the gap, see _swing_arc): a door drawn at 1:100 on a 300 dpi scan is some 100 px
+#: wide, wider than a plain gap may be without closing open sides. Tuning plans, classical alone:
+#: CVC-FP's 53 training plans rooms 30.3 -> 57.2 %, doors 16.3 -> 47.8 %, room FP 420 -> 411;
+#: varied seed 5000's first 30 rooms 76.8 -> 78.6 %, doors 255 -> 263 of 453. Any ink beside the gap
+#: (_swing_symbol) found more on CVC-FP (64.2 %) but bridged hairline walls the wall mask missed
+SWING_GAP = 2.0
+
+
 class ClassicalSegmenter(Segmenter):
     """Classical floor plan segmentation.
 
     Parameters
     ----------
     max_gap : float, optional
-        Widest door or window gap to bridge, in px; default ``max(60, 9 * wall thickness)``.
+        Widest plain door or window gap to bridge, in px; default ``max(80, 9 * wall thickness)``;
+        a door whose leaf and swing are drawn beside its gap may be :data:`SWING_GAP` times as wide.
     wall_thickness : float, optional
         Wall thickness in px; measured from the plan when not given.
     min_wall_length : float
@@ -82,7 +93,8 @@ class ClassicalSegmenter(Segmenter):
         walls &= ~leaves
         leaves |= _touching(windows, leaves)
         windows &= ~leaves
-        doors, gap_windows = bridge_gaps(walls | windows, ink, thickness, max_gap=max_gap)
+        doors, gap_windows = bridge_gaps(walls | windows, ink, thickness, max_gap=max_gap,
+                                         swing_gap=SWING_GAP * max_gap)
         doors |= leaves | _touching(gap_windows, leaves)
         gap_windows &= ~doors
         out = np.zeros(rgb.shape[:2], np.uint8)
@@ -365,6 +377,31 @@ def _swing_symbol(walls: np.ndarray, ink: np.ndarray, x: int, y: int, gw: int, g
     return False
 
 
+def _swing_arc(ink: np.ndarray, x: int, y: int, gw: int, gh: int, *, share: float = 0.7) -> bool:
+    """Whether a door's swing is drawn beside the gap: ink (not walls) along a quarter circle as wide
+    as the gap centred on one of its ends, or two half as wide from both (a double door), on one side
+    of the wall, at ``share`` of the angles they sweep. Stricter than :func:`_swing_symbol`, for gaps
+    too wide to bridge on any ink beside them."""
+    h, w = ink.shape
+    angles = np.deg2rad(np.linspace(12, 78, 23))
+
+    def swept(hinge_x, along, face_y, out, r):
+        slack = np.arange(-max(3, int(0.08 * r)), max(3, int(0.08 * r)) + 1)
+        radius = r + slack[:, None]  # (slack, angle)
+        xs = np.rint(hinge_x + along * radius * np.cos(angles)).astype(int)
+        ys = np.rint(face_y + out * radius * np.sin(angles)).astype(int)
+        inside = (xs >= 0) & (xs < w) & (ys >= 0) & (ys < h)
+        hit = np.zeros(xs.shape, bool)
+        hit[inside] = ink[ys[inside], xs[inside]]
+        return hit.any(axis=0).mean() >= share
+
+    for face_y, out in ((y, -1), (y + gh, 1)):
+        if swept(x, 1, face_y, out, gw) or swept(x + gw, -1, face_y, out, gw) or \
+                (swept(x, 1, face_y, out, gw / 2) and swept(x + gw, -1, face_y, out, gw / 2)):
+            return True
+    return False
+
+
 def _wall_across(walls: np.ndarray, col: int, y: int, gh: int, sign: int, reach: float) -> bool:
     """Whether a wall crosses column ``col`` within ``reach`` px beyond the gap on side ``sign``."""
     h = walls.shape[0]
@@ -539,18 +576,21 @@ def _offset_halves(run: np.ndarray) -> bool:
     return abs(depth[0] - depth[1]) >= 1.0
 
 
-def bridge_gaps(walls: np.ndarray, ink: np.ndarray, thickness: float, *, max_gap: float):
-    """Door and window bands across gaps between collinear wall ends (horizontal and vertical walls)."""
+def bridge_gaps(walls: np.ndarray, ink: np.ndarray, thickness: float, *, max_gap: float,
+                swing_gap: float | None = None):
+    """Door and window bands across gaps between collinear wall ends (horizontal and vertical walls),
+    up to ``max_gap`` long, or ``swing_gap`` where a door's swing is drawn beside the gap."""
+    swing_gap = max(max_gap, swing_gap or 0.0)
     found = {axis: np.zeros(walls.shape, bool) for axis in (1, 0)}
     flips = {1: lambda a: a, 0: np.transpose}  # gaps along x (horizontal walls), then along y
-    candidates = {axis: _gap_candidates(flip(walls), thickness, max_gap) for axis, flip in flips.items()}
+    candidates = {axis: _gap_candidates(flip(walls), thickness, max_gap, swing_gap) for axis, flip in flips.items()}
     # twice: the second pass knows the other axis's doors, so a corridor wall with a door by its
     # corner still runs on past a junction (see _junction)
     for _ in range(2):
         doors = np.zeros(walls.shape, bool)
         windows = np.zeros(walls.shape, bool)
         for axis, flip in flips.items():
-            d, win = _bridge_rows(flip(walls), flip(ink), thickness, max_gap, candidates[axis],
+            d, win = _bridge_rows(flip(walls), flip(ink), thickness, (max_gap, swing_gap), candidates[axis],
                                   runs_on=flip(walls | found[1 - axis]))
             d, win = flip(d), flip(win)
             found[axis] = d
@@ -559,8 +599,9 @@ def bridge_gaps(walls: np.ndarray, ink: np.ndarray, thickness: float, *, max_gap
     return doors & ~walls, windows & ~walls
 
 
-def _gap_candidates(walls: np.ndarray, thickness: float, max_gap: float) -> tuple[np.ndarray, np.ndarray]:
-    """Candidate gap pixels along rows: (between collinear horizontal wall pieces, by a corner).
+def _gap_candidates(walls: np.ndarray, thickness: float, max_gap: float, swing_gap: float) -> tuple:
+    """Candidate gap pixels along rows: (between collinear horizontal wall pieces, by a corner, and
+    between pieces up to ``swing_gap`` apart).
 
     Only horizontal pieces anchor the closing, so a vertical wall or an open door leaf standing
     beside a gap cannot be bridged to, except by a door at a corner (the second mask).
@@ -582,19 +623,23 @@ def _gap_candidates(walls: np.ndarray, thickness: float, max_gap: float) -> tupl
     # anchors it then (where a door's swing symbol stands beside the gap, see _gap_bands); only in rows
     # of a horizontal piece, so that the space between two leaves lying open along crossing walls is not
     # a candidate
-    in_line = cv2.dilate(horizontal, np.ones((1, 2 * length + 1), np.uint8)) > 0
-    by_corner = _closed_rows(w8, length) & ~walls & ~closed & in_line
-    return closed & ~walls, by_corner
+    wide = int(swing_gap + 2 * thickness) | 1
+    in_line = cv2.dilate(horizontal, np.ones((1, 2 * wide + 1), np.uint8)) > 0
+    by_corner = _closed_rows(w8, wide) & ~walls & ~closed & in_line
+    farther = _closed_rows(horizontal, wide) & ~walls if wide > length else None
+    return closed & ~walls, by_corner, farther
 
 
-def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: float, candidates: tuple, *,
+def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: tuple, candidates: tuple, *,
                  runs_on: np.ndarray | None = None):
     """Gaps along rows between collinear horizontal wall pieces, as wall-thick bands, from the
     ``candidates`` of :func:`_gap_candidates`. ``runs_on``: walls and the doors already found in them
     (see ``_junction``)."""
-    between, by_corner = candidates
-    doors, windows = _gap_bands(between, walls, ink, thickness, max_gap, runs_on=runs_on)
-    d, _ = _gap_bands(by_corner, walls, ink, thickness, max_gap, runs_on=runs_on, by_corner=True)
+    (between, by_corner, wide), (plain, swing) = candidates, max_gap
+    doors, windows = _gap_bands(between, walls, ink, thickness, plain, runs_on=runs_on)
+    d, _ = _gap_bands(by_corner, walls, ink, thickness, swing, runs_on=runs_on, by_corner=True, arc_over=plain)
+    if wide is not None:  # doors too wide for a plain gap, drawn with their swing
+        d |= _gap_bands(wide, walls, ink, thickness, swing, runs_on=runs_on, min_gap=plain, arc_over=plain)[0]
     return doors | d, windows
 
 
@@ -606,10 +651,12 @@ def _closed_rows(mask: np.ndarray, length: int) -> np.ndarray:
 
 
 def _gap_bands(gap: np.ndarray, walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: float, *,
-               runs_on: np.ndarray | None, by_corner: bool = False):
-    """Door and window bands among the candidate ``gap`` pixels: wall-thick bands up to ``max_gap`` long
-    whose wall continues at both ends and that are not a corridor's mouth. ``by_corner`` (one end may be
-    a crossing wall) demands a swing symbol beside the band and a wall running on from the other end
+               runs_on: np.ndarray | None, by_corner: bool = False, min_gap: float = 0.0,
+               arc_over: float = np.inf):
+    """Door and window bands among the candidate ``gap`` pixels: wall-thick bands from ``min_gap`` to
+    ``max_gap`` long whose wall continues at both ends and that are not a corridor's mouth; one over
+    ``arc_over`` long must have a door's swing drawn beside it (see _swing_arc). ``by_corner`` (one end
+    may be a crossing wall) demands a swing symbol beside the band and a wall running on from the other end
     well past the gap's width (an open leaf drawn like a wall is a gap width long at most)."""
     import cv2
 
@@ -617,12 +664,13 @@ def _gap_bands(gap: np.ndarray, walls: np.ndarray, ink: np.ndarray, thickness: f
     gap = cv2.morphologyEx(gap.astype(np.uint8), cv2.MORPH_OPEN,
                            np.ones((max(2, int(thickness * 0.5)), 1), np.uint8))
     n, labels, stats, _ = cv2.connectedComponentsWithStats(gap, connectivity=4)
+    drawn = ink & ~walls if arc_over < max_gap and n > 1 else None  # leaves and arcs
     doors = np.zeros(walls.shape, bool)
     windows = np.zeros(walls.shape, bool)
     t = max(thickness, 3.0)
     for i in range(1, n):
         x, y, gw, gh, area = stats[i]
-        if gw < max(6, 0.6 * t) or gw > max_gap or gh > 1.7 * t + 3 or gh < 0.5 * t or area < 0.5 * gw * gh:
+        if gw < max(6, 0.6 * t, min_gap) or gw > max_gap or gh > 1.7 * t + 3 or gh < 0.5 * t or area < 0.5 * gw * gh:
             continue
         # the wall must continue on both sides with about the same band (collinear wall ends)
         rows = slice(y, y + gh)
@@ -635,6 +683,8 @@ def _gap_bands(gap: np.ndarray, walls: np.ndarray, ink: np.ndarray, thickness: f
             if runs < 1.5 * gw or not _swing_symbol(walls, ink, x, y, gw, gh):
                 continue
         elif _junction(walls, x, y, gw, gh, thickness, runs_on=runs_on) and not _swing_symbol(walls, ink, x, y, gw, gh):
+            continue
+        if gw > arc_over and not _swing_arc(drawn, x, y, gw, gh):
             continue
         region = labels[y:y + gh, x:x + gw] == i
         inner = ink[y:y + gh, x + 2:max(x + 3, x + gw - 2)]
