@@ -4,7 +4,8 @@
     python benchmarks/auto_candidates.py r3d-train              # R3D train's last 18 and first 40 plans
     python benchmarks/auto_candidates.py synth                  # varied seed 5000 and presets seed 9600
     python benchmarks/auto_candidates.py cvc-val                # held out: run once, after choosing
-    options: --lists 'LABEL;LABEL' (default every list), --graph '{"twin_reach": 0}' (graph options)
+    options: --lists 'LABEL;LABEL' (default every list), --graph '{"twin_reach": 0}' (graph options),
+             --no-unions (no map of two candidates together; see AutoSegmenter's unions)
 
 Each candidate list (``LISTS``) maps every plan (OCR off); rooms and doors are Table III matches
 (on CVC-FP and R3D, which have no corridor truth, corridors count as rooms), rooms by IoU >= 0.5
@@ -68,6 +69,7 @@ def main() -> None:
     ap.add_argument("--graph", default="{}", help="graph options as JSON, e.g. '{\"twin_reach\": 0}'")
     ap.add_argument("--first", type=int, help="only the set's first N plans")
     ap.add_argument("--lists", help="the LISTS labels to run, separated by ';' (default all)")
+    ap.add_argument("--no-unions", action="store_true", help="no union maps (AutoSegmenter(unions=()))")
     args = ap.parse_args()
     print(f"| {args.set}: candidates | plans | rooms % | doors % | room FP % | door FP % | rooms by IoU R / P | s "
           "| maps kept |")
@@ -76,7 +78,7 @@ def main() -> None:
         if args.lists and label not in args.lists.split(";"):
             continue
         pipe = Pipeline.from_config({"ocr": "none", "graph": json.loads(args.graph)})
-        pipe.segmenter = AutoSegmenter(candidates=candidates)
+        pipe.segmenter = AutoSegmenter(candidates=candidates, unions=() if args.no_unions else None)
         topo, regions, kept, t0, n = TopologyScore(), RegionScore(), collections.Counter(), time.time(), 0
         for truth, rooms, image in itertools.islice(plans(args.set), args.first):
             result = pipe.run(image)

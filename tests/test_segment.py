@@ -392,6 +392,34 @@ def test_auto_makes_a_map_that_two_candidates_share_once_and_names_configured_ca
             AutoSegmenter(candidates=bad, pixels=None).map_classes(plan.image)
 
 
+def test_auto_keeps_two_candidates_maps_together_where_each_mends_the_other():
+    """One candidate misses the partitions between the rooms off one corridor (thin walls a network
+    misses), the other every door (doorways left as floor): each merges rooms, their union is the
+    truth, and auto keeps it, pixels and map; unions of unknown candidates are an error."""
+    from floortopo.evaluate import score_maps
+    from floortopo.graph.topology import build_map
+    from floortopo.segment.auto import AutoSegmenter, union_classes
+
+    plan = generate_plan("hospital", seed=4700, index=0)
+    no_doors = plan.mask.copy()
+    no_doors[no_doors == 2] = 0
+    thin_missed = plan.mask.copy()
+    thin_missed[:, : plan.mask.shape[1] // 2][thin_missed[:, : plan.mask.shape[1] // 2] == WALL] = 0
+    thin_missed[:12], thin_missed[-12:], thin_missed[:, :12] = plan.mask[:12], plan.mask[-12:], plan.mask[:, :12]
+    assert np.array_equal(union_classes(thin_missed, no_doors), plan.mask)
+    truth_rooms = len(plan.map.nodes_of("room"))
+    for alone in (no_doors, thin_missed):
+        assert score_maps(build_map(alone).map, plan.map).rooms.tp < truth_rooms - 2
+    a, b = fixed_segmenter("a", thin_missed), fixed_segmenter("b", no_doors)
+    auto = AutoSegmenter(candidates=(a, b), pixels=None, unions=(("a", "b"),))
+    assert np.array_equal(auto.map_classes(plan.image), plan.mask) and auto.last_choice == "a + b"
+    assert np.array_equal(auto.segment(plan.image), plan.mask)
+    alone = AutoSegmenter(candidates=(a, b), pixels=None)  # UNIONS names neither
+    assert not np.array_equal(alone.map_classes(plan.image), plan.mask) and alone.last_choice in ("a", "b")
+    with pytest.raises(ConfigError, match="unions"):
+        AutoSegmenter(candidates=(a, b), pixels=None, unions=(("a", "c"),)).map_classes(plan.image)
+
+
 def test_auto_returns_the_pixels_candidates_pixels_whichever_map_it_keeps():
     """``segment`` gives the ``pixels`` candidate's class map even where another candidate's map is
     kept (the network's pixels beat classical's on every tuning set); a name that is not a candidate

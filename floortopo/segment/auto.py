@@ -18,6 +18,16 @@ hairlines of a large CAD plan brought down to 2048 px) is also read with its ink
 (``map_darken_ink``): on the synthetic tuning plans it changes little (rooms 95.9 -> 96.0 %, kept on 2
 of 36), on real-dev's light grey CubiCasa scan it makes the map.
 
+Last, classical's and the network's class maps are read together (``UNIONS``, ``union_classes``):
+the walls of both, the doors of both. Where classical reads thin walls that the network misses and
+the network marks doors that classical cannot see, neither map alone holds together and their union
+does; but it also takes both candidates' misreadings (fixtures and text read as walls), so it is
+kept only where it beats the kept candidate's map by ``union_margin`` 0.5 (0.1, the candidates'
+margin: CVC-FP's first 12 training plans room FP 25.0 -> 53.8 %). Tuning plans, against no union:
+the synthetic 36 rooms 96.0 -> 97.3 %, doors 95.4 -> 96.8 %, door FP 4.7 -> 4.0 % (kept on 1 plan);
+R3D train's 58 rooms 86.6 -> 87.5 %, doors 84.8 -> 85.9 %, FP 8.1 / 13.3 -> 9.2 / 14.1 % (kept on 4);
+CVC-FP's first 12 unchanged (kept on none).
+
 Pixels (``segment``) are another matter: on every tuning set the network's pixels beat classical's,
 at the 512 protocol and at native size, even on plans where classical's map is the better one (a
 map needs the walls closed, a pixel score rewards their exact extent; ``chooser_pixels.md``). So
@@ -37,6 +47,10 @@ from .base import Segmenter
 #: map would be unet's own, as within those sizes and on plans drawn in dark ink, it is made once)
 CANDIDATES = ("classical", "unet", ("unet", {"map_max_side": 1300}), ("unet", {"map_min_side": 1000}),
               ("unet", {"map_darken_ink": True}))
+#: maps made of two candidates' class maps at once (see union_classes), after the candidates: where
+#: classical reads thin walls the network misses and the network doors classical cannot see, each
+#: mends the other's map
+UNIONS = (("classical", "unet(map_max_side=1300)"),)
 
 
 class AutoSegmenter(Segmenter):
@@ -55,19 +69,29 @@ class AutoSegmenter(Segmenter):
         largest space holds.
     pixels : str or None
         The name of the candidate whose pixels :meth:`segment` returns; None: the one whose map is kept.
+    unions : tuple or None
+        Pairs of candidates' names (as in ``last_choice``) whose class maps together (:func:`union_classes`)
+        make one more map, named ``"a + b"``; None: those of :data:`UNIONS` whose two candidates are
+        among ``candidates``.
+    union_margin : float
+        A union's map must beat the candidate's map kept by ``union_margin`` times its size: its
+        walls are both candidates', and so are the fixtures and text each read as walls.
     """
 
     name = "auto"
-    description = ("Runs classical and unet (unet at more than one size, and with faint ink darkened) and keeps "
-                   "the map that holds together best; pixels are unet's.")
+    description = ("Runs classical and unet (unet at more than one size, and with faint ink darkened), and reads "
+                   "classical's and unet's together, and keeps the map that holds together best; pixels are unet's.")
 
     def __init__(self, *, candidates: tuple = CANDIDATES, margin: float = 0.1, isolated_weight: float = 0.5,
-                 lumped_weight: float = 1.0, pixels: str | None = "unet"):
+                 lumped_weight: float = 1.0, pixels: str | None = "unet", unions: tuple | None = None,
+                 union_margin: float = 0.5):
         self.candidates = candidates
         self.margin = margin
         self.isolated_weight = isolated_weight
         self.lumped_weight = lumped_weight
         self.pixels = pixels
+        self.unions = unions
+        self.union_margin = union_margin
         self._segmenters = None
         self.last_choice = None  # the name of the candidate the last plan's pixels or map came from
 
@@ -75,7 +99,7 @@ class AutoSegmenter(Segmenter):
         if not isinstance(self.candidates, (list, tuple)) or not self.candidates:
             raise ConfigError(f"The 'candidates' parameter of AutoSegmenter must be a non-empty list of segmenters. "
                               f"Got {self.candidates!r} instead.")
-        for key in ("margin", "isolated_weight", "lumped_weight"):
+        for key in ("margin", "isolated_weight", "lumped_weight", "union_margin"):
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0:
                 raise ConfigError(f"The '{key}' parameter of AutoSegmenter must be a number >= 0. Got {value!r} instead.")
@@ -89,22 +113,30 @@ class AutoSegmenter(Segmenter):
         if self.pixels is not None and self.pixels not in names:
             raise ConfigError(f"The 'pixels' parameter of AutoSegmenter must be None or one of the candidates' names "
                               f"{names}. Got {self.pixels!r} instead.")
+        unions = tuple(u for u in UNIONS if set(u) <= set(names)) if self.unions is None else self.unions
+        if not isinstance(unions, (list, tuple)) or \
+                not all(isinstance(u, (list, tuple)) and len(u) == 2 and set(u) <= set(names) for u in unions):
+            raise ConfigError(f"The 'unions' parameter of AutoSegmenter must be a list of pairs of the candidates' "
+                              f"names {names}. Got {self.unions!r} instead.")
+        self._pairs = unions
         return self._segmenters
 
     def _segment(self, rgb: np.ndarray) -> np.ndarray:
         """The ``pixels`` candidate's own segmentation, or (``pixels=None``) the kept map's candidate's."""
+        built = dict(self._built())
         if self.pixels is None:
-            seg = self._built()[self._choose(rgb)[0]][1]
+            parts = self._choose(rgb)[0].split(" + ")
         else:
-            self.last_choice = self.pixels
-            seg = dict(self._built())[self.pixels]
-        return seg._checked(rgb, seg._segment, prepared=True)  # prepared already: see _choose
+            self.last_choice, parts = self.pixels, [self.pixels]
+        # prepared already: see _choose
+        pixels = [built[name]._checked(rgb, built[name]._segment, prepared=True) for name in parts]
+        return pixels[0] if len(pixels) == 1 else union_classes(*pixels)
 
     def _map_segment(self, rgb: np.ndarray) -> np.ndarray:
         return self._choose(rgb)[1]
 
-    def _choose(self, rgb: np.ndarray) -> tuple[int, np.ndarray]:
-        """(index of the candidate kept, its class map for maps)."""
+    def _choose(self, rgb: np.ndarray) -> tuple[str, np.ndarray]:
+        """(name of the candidate or union kept, its class map for maps)."""
         from ..graph.topology import build_map, map_features
 
         built = self._built()
@@ -118,10 +150,32 @@ class AutoSegmenter(Segmenter):
                 classes = seg._checked(rgb, seg._map_segment, prepared=True)
                 made[key] = classes, map_features(build_map(classes))
             outcomes.append(made[key])
-        k = kept_candidate([features for _, features in outcomes], isolated_weight=self.isolated_weight,
-                           lumped_weight=self.lumped_weight, margin=self.margin)
-        self.last_choice = built[k][0]
-        return k, outcomes[k][0]
+        names = [name for name, _ in built]
+        for a, b in self._pairs:
+            classes = union_classes(outcomes[names.index(a)][0], outcomes[names.index(b)][0])
+            names.append(f"{a} + {b}")
+            outcomes.append((classes, map_features(build_map(classes))))
+        weights = dict(isolated_weight=self.isolated_weight, lumped_weight=self.lumped_weight)
+        features = [f for _, f in outcomes]
+        k = kept_candidate(features[:len(built)], **weights, margin=self.margin)
+        for u in range(len(built), len(outcomes)):  # a union must beat the candidate kept by union_margin
+            if kept_candidate([features[k], features[u]], **weights, margin=self.union_margin):
+                k = u
+        self.last_choice = names[k]
+        return names[k], outcomes[k][0]
+
+
+def union_classes(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """One class map of two of the same plan: wall where either has wall, door where either has a
+    door (over the other's wall: a doorway one of them bridged), window where ``a`` has one and
+    neither a door."""
+    from ..classes import DOOR, WALL, WINDOW
+
+    door = (a == DOOR) | (b == DOOR)
+    out = np.where((a == WALL) | (b == WALL), WALL, 0).astype(a.dtype)
+    out[(a == WINDOW) & ~door] = WINDOW
+    out[door] = DOOR
+    return out
 
 
 def _candidate(spec) -> tuple:
