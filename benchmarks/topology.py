@@ -44,7 +44,8 @@ TUNING_SEEDS = (5000, 6000, 8000, 9100, 9200, 9300, 9400, 9500, 9600)  # what th
 TARGETS = "rooms >= 99 %, doors >= 98 %, intersections >= 95 %, FP <= 2 %, names >= 95 %, adjacency >= 97 %"
 #: what each segmenter was tuned or trained on, as set names (prefixes match: "varied-" is every family)
 TUNED_ON = {
-    # classical: its rules were fitted on the presets and on the varied style's tuning seed 5000
+    # classical: its rules were fitted on the presets and on the varied style's tuning seed 5000, its
+    # wide swing doors on CVC-FP's training families (whose validation families stay held out)
     "classical": ("hospital", "residential", *(f"varied-{f}" for f in WALL_FAMILIES)),
     # the shipped unet: R3D train, CVC-FP's training families, the presets and the varied style's wall
     # families but outline-fill, all at seed 1000 (see floortopo/weights/unet/config.json)
