@@ -377,7 +377,7 @@ def _swing_symbol(walls: np.ndarray, ink: np.ndarray, x: int, y: int, gw: int, g
     return False
 
 
-def _swing_arc(ink: np.ndarray, x: int, y: int, gw: int, gh: int, *, share: float = 0.7) -> bool:
+def _swing_arc(ink: np.ndarray, walls: np.ndarray, x: int, y: int, gw: int, gh: int, *, share: float = 0.7) -> bool:
     """Whether a door's swing is drawn beside the gap: ink (not walls) along a quarter circle as wide
     as the gap centred on one of its ends, or two half as wide from both (a double door), on one side
     of the wall, at ``share`` of the angles they sweep. Stricter than :func:`_swing_symbol`, for gaps
@@ -392,7 +392,7 @@ def _swing_arc(ink: np.ndarray, x: int, y: int, gw: int, gh: int, *, share: floa
         ys = np.rint(face_y + out * radius * np.sin(angles)).astype(int)
         inside = (xs >= 0) & (xs < w) & (ys >= 0) & (ys < h)
         hit = np.zeros(xs.shape, bool)
-        hit[inside] = ink[ys[inside], xs[inside]]
+        hit[inside] = ink[ys[inside], xs[inside]] & ~walls[ys[inside], xs[inside]]
         return hit.any(axis=0).mean() >= share
 
     for face_y, out in ((y, -1), (y + gh, 1)):
@@ -630,12 +630,12 @@ def _gap_candidates(walls: np.ndarray, thickness: float, max_gap: float, swing_g
     return closed & ~walls, by_corner, farther
 
 
-def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, max_gap: tuple, candidates: tuple, *,
+def _bridge_rows(walls: np.ndarray, ink: np.ndarray, thickness: float, gaps: tuple, candidates: tuple, *,
                  runs_on: np.ndarray | None = None):
     """Gaps along rows between collinear horizontal wall pieces, as wall-thick bands, from the
-    ``candidates`` of :func:`_gap_candidates`. ``runs_on``: walls and the doors already found in them
-    (see ``_junction``)."""
-    (between, by_corner, wide), (plain, swing) = candidates, max_gap
+    ``candidates`` of :func:`_gap_candidates`; ``gaps``: the widest plain gap and the widest with its
+    swing drawn. ``runs_on``: walls and the doors already found in them (see ``_junction``)."""
+    (between, by_corner, wide), (plain, swing) = candidates, gaps
     doors, windows = _gap_bands(between, walls, ink, thickness, plain, runs_on=runs_on)
     d, _ = _gap_bands(by_corner, walls, ink, thickness, swing, runs_on=runs_on, by_corner=True, arc_over=plain)
     if wide is not None:  # doors too wide for a plain gap, drawn with their swing
@@ -664,7 +664,6 @@ def _gap_bands(gap: np.ndarray, walls: np.ndarray, ink: np.ndarray, thickness: f
     gap = cv2.morphologyEx(gap.astype(np.uint8), cv2.MORPH_OPEN,
                            np.ones((max(2, int(thickness * 0.5)), 1), np.uint8))
     n, labels, stats, _ = cv2.connectedComponentsWithStats(gap, connectivity=4)
-    drawn = ink & ~walls if arc_over < max_gap and n > 1 else None  # leaves and arcs
     doors = np.zeros(walls.shape, bool)
     windows = np.zeros(walls.shape, bool)
     t = max(thickness, 3.0)
@@ -684,7 +683,7 @@ def _gap_bands(gap: np.ndarray, walls: np.ndarray, ink: np.ndarray, thickness: f
                 continue
         elif _junction(walls, x, y, gw, gh, thickness, runs_on=runs_on) and not _swing_symbol(walls, ink, x, y, gw, gh):
             continue
-        if gw > arc_over and not _swing_arc(drawn, x, y, gw, gh):
+        if gw > arc_over and not _swing_arc(ink, walls, x, y, gw, gh):
             continue
         region = labels[y:y + gh, x:x + gw] == i
         inner = ink[y:y + gh, x + 2:max(x + 3, x + gw - 2)]
