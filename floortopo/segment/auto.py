@@ -125,9 +125,9 @@ class AutoSegmenter(Segmenter):
         """The ``pixels`` candidate's own segmentation, or (``pixels=None``) the kept map's candidate's."""
         built = dict(self._built())
         if self.pixels is None:
-            parts = self._choose(rgb)[0].split(" + ")
+            parts = self._choose(rgb)[0]
         else:
-            self.last_choice, parts = self.pixels, [self.pixels]
+            self.last_choice, parts = self.pixels, (self.pixels,)
         # prepared already: see _choose
         pixels = [built[name]._checked(rgb, built[name]._segment, prepared=True) for name in parts]
         return pixels[0] if len(pixels) == 1 else union_classes(*pixels)
@@ -135,8 +135,8 @@ class AutoSegmenter(Segmenter):
     def _map_segment(self, rgb: np.ndarray) -> np.ndarray:
         return self._choose(rgb)[1]
 
-    def _choose(self, rgb: np.ndarray) -> tuple[str, np.ndarray]:
-        """(name of the candidate or union kept, its class map for maps)."""
+    def _choose(self, rgb: np.ndarray) -> tuple[tuple, np.ndarray]:
+        """(names of the candidate kept, or of a union's two, and its class map for maps)."""
         from ..graph.topology import build_map, map_features
 
         built = self._built()
@@ -151,9 +151,9 @@ class AutoSegmenter(Segmenter):
                 made[key] = classes, map_features(build_map(classes))
             outcomes.append(made[key])
         names = [name for name, _ in built]
+        parts = [(name,) for name in names] + list(self._pairs)
         for a, b in self._pairs:
             classes = union_classes(outcomes[names.index(a)][0], outcomes[names.index(b)][0])
-            names.append(f"{a} + {b}")
             outcomes.append((classes, map_features(build_map(classes))))
         weights = dict(isolated_weight=self.isolated_weight, lumped_weight=self.lumped_weight)
         features = [f for _, f in outcomes]
@@ -161,8 +161,8 @@ class AutoSegmenter(Segmenter):
         for u in range(len(built), len(outcomes)):  # a union must beat the candidate kept by union_margin
             if kept_candidate([features[k], features[u]], **weights, margin=self.union_margin):
                 k = u
-        self.last_choice = names[k]
-        return names[k], outcomes[k][0]
+        self.last_choice = " + ".join(parts[k])
+        return tuple(parts[k]), outcomes[k][0]
 
 
 def union_classes(a: np.ndarray, b: np.ndarray) -> np.ndarray:
