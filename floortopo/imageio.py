@@ -178,34 +178,70 @@ def level_paper(rgb: np.ndarray, *, min_share: float = 0.2, darkest: int = 48) -
     return np.clip(rgb.astype(np.float32) * gain, 0, 255).astype(np.uint8)
 
 
-def faint_ink(rgb: np.ndarray, *, faint: int = 120, min_share: float = 0.002) -> float | None:
-    """The grey level of a plan's darker strokes (the 10th percentile of its pixels under 225) where
-    even those are lighter than ``faint`` (a scan in light grey; a large CAD plan of hairlines brought
-    down to a network's working size), else None; None too where under ``min_share`` of the plan is
-    stroke. At a network's working size (800-2048 px): R3D train at most 88, CVC-FP 146 (2 of 81 over
-    120), real-dev's estate-agent plans up to 105; its faint CubiCasa scan 166, its MLSTRUCT-FP
-    offices 172-216; synthetic faint, grey and outline plans up to 158."""
+def paper_background(lum: np.ndarray, *, side: int = 1024) -> np.ndarray:
+    """(H, W) uint8: the paper each pixel of a luminance image lies on, strokes taken away. A closing
+    wider than any stroke (a 64th of the plan's longer side, at least 9 px) leaves the paper, room fills
+    and tint under them; found on a copy at most ``side`` px a side and brought back up (it varies slowly)."""
+    import cv2
+
+    h, w = lum.shape
+    scale = min(1.0, side / max(h, w))
+    small = lum if scale == 1.0 else cv2.resize(lum, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+    k = max(9, round(max(small.shape) / 64)) | 1
+    bg = cv2.morphologyEx(small, cv2.MORPH_CLOSE, cv2.getStructuringElement(cv2.MORPH_RECT, (k, k)))
+    if scale != 1.0:
+        bg = cv2.resize(bg, (w, h), interpolation=cv2.INTER_LINEAR)
+    return np.maximum(bg, 1)
+
+
+def flattened(rgb: np.ndarray) -> np.ndarray:
+    """(H, W) uint8: the luminance of ``rgb`` over its :func:`paper_background`, so every stroke is as dark
+    against white as it is against the fill or tint it lies on, and fills and tint are white."""
+    import cv2
+
+    lum = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+    return cv2.divide(lum, paper_background(lum), scale=255)  # saturates at white
+
+
+def faint_ink(rgb: np.ndarray, *, faint: int = 180, min_share: float = 0.001, side: int = 2048) -> float | None:
+    """The grey level of a plan's lines (the median of the strokes on straight runs of 25 px or more, on
+    the plan :func:`flattened`, at most ``side`` px a side) where it is lighter than ``faint`` (lines drawn
+    in light grey, as on a CAD export or a faint scan, on white paper or on room fills), else None; None
+    too where under ``min_share`` of the plan is such line. Text is dark on many faint plans, so lines,
+    not all strokes, say how dark a plan is drawn. Measured: R3D train at most 100 (none over 180), CVC-FP's
+    training plans 0-69 but its 42 MP grey scans (``image0*``) 188-200; real-dev's estate-agent plans up to
+    178, its faint CubiCasa scan 185; synthetic faint plans 104-219, grey 150-174, blurred black outlines
+    on room fills (a hospital preset) 173, so ``faint`` is 180."""
     import cv2
 
     if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
         raise InvalidImageError(f"expected an (H, W, 3) uint8 RGB array, got {rgb.dtype} {rgb.shape}")
-    lum = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)[::2, ::2]  # every other pixel is plenty for a percentile
-    strokes = lum[lum < 225]
-    if strokes.size < min_share * lum.size:
+    scale = min(1.0, side / max(rgb.shape[:2]))
+    if scale < 1.0:
+        rgb = cv2.resize(rgb, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+    lum = flattened(rgb)
+    strokes = (lum < 225).astype(np.uint8)
+    lines = cv2.morphologyEx(strokes, cv2.MORPH_OPEN, np.ones((1, 25), np.uint8)) | \
+        cv2.morphologyEx(strokes, cv2.MORPH_OPEN, np.ones((25, 1), np.uint8))
+    on_lines = lum[lines.astype(bool)]
+    if on_lines.size < min_share * lum.size:
         return None
-    ink = float(np.percentile(strokes, 10))
+    ink = float(np.median(on_lines))
     return ink if ink > faint else None
 
 
 def darken_ink(rgb: np.ndarray, *, target: int = 40) -> np.ndarray:
-    """``rgb`` with its tones stretched from the paper so that its :func:`faint_ink` level becomes
-    ``target``, so a faint drawing looks like the black-ink plans a network was trained on; a plan
-    whose ink is not faint comes back as it is."""
+    """``rgb`` :func:`flattened` (in grey) and its tones stretched from white so that its :func:`faint_ink`
+    level becomes ``target``, so a faint drawing, on white paper or on room fills, looks like the
+    black-ink plans a segmenter knows; a plan whose ink is not faint comes back as it is."""
+    import cv2
+
     ink = faint_ink(rgb)
     if ink is None:
         return rgb
     gain = (255.0 - target) / (255.0 - ink)
-    return np.clip(255.0 - (255.0 - rgb.astype(np.float32)) * gain, 0, 255).astype(np.uint8)
+    tones = np.clip(255.0 - (255.0 - np.arange(256)) * gain, 0, 255).astype(np.uint8)
+    return cv2.cvtColor(cv2.LUT(flattened(rgb), tones), cv2.COLOR_GRAY2RGB)
 
 
 def write_atomic(path, data: bytes) -> None:

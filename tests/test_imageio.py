@@ -105,18 +105,35 @@ def test_level_paper_whitens_grey_paper_and_keeps_white_plans():
 
 
 def test_darken_ink_stretches_a_faint_drawing_and_keeps_a_black_one():
-    from floortopo.imageio import darken_ink, level_paper
+    from floortopo.imageio import darken_ink, faint_ink, level_paper
     from floortopo.synth import generate_plan
 
-    plan = level_paper(generate_plan("residential", seed=3).image)
-    assert darken_ink(plan) is plan  # black ink: unchanged
+    plan = level_paper(generate_plan("hospital", seed=0).image)
+    assert faint_ink(plan) is None and darken_ink(plan) is plan  # black ink: unchanged
     faint = (255 - (255 - plan.astype(np.float32)) * 0.3).astype(np.uint8)  # drawn in light grey
     ink = plan.mean(2) < 100
-    assert faint[ink].mean() > 170
+    assert faint[ink].mean() > 170 and faint_ink(faint) > 170
     dark = darken_ink(faint)
     assert dark[ink].mean() < 100 and np.median(dark) >= np.median(plan) - 6  # dark ink, the paper near as it was
     with pytest.raises(InvalidImageError, match=r"\(H, W, 3\) uint8"):
         darken_ink(plan[..., 0])
+
+
+def test_darken_ink_reads_faint_lines_on_room_fills_against_the_fill():
+    """A plan of light grey hairlines (190 of 255) on pastel room fills (217-248): the fills are no ink,
+    so the darkened plan has dark lines on white, fills gone, where stretching from the paper alone
+    darkened the fills with the lines."""
+    from floortopo.imageio import darken_ink, faint_ink
+    from floortopo.synth import generate_plan
+
+    plan = generate_plan("varied", seed=5000, index=9, family="faint")  # a tuning plan
+    walls = plan.mask == 1
+    assert plan.image[walls].mean() > 170  # drawn faint
+    assert faint_ink(plan.image) > 200
+    dark = darken_ink(plan.image).mean(2)
+    inside = plan.mask == 0
+    inside[:, : plan.image.shape[1] // 10] = False  # the margin: paper, not fill
+    assert dark[walls].mean() < 110 and np.median(dark[inside]) >= 250
 
 
 def blueprint(rgb: np.ndarray) -> np.ndarray:

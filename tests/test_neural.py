@@ -437,7 +437,7 @@ def test_map_max_side_brings_large_plans_down_for_maps_only(tmp_path):
 def test_map_darken_ink_reads_a_faint_plan_darkened_for_maps_only(tmp_path):
     """``map_darken_ink``: a plan drawn in light grey reaches the network with its ink dark for maps
     (not for pixels), and its map key differs from plain unet's; a black-ink plan's is the same (auto
-    makes its map once)."""
+    makes its map once). ``map_bolder`` makes the darkened plan's strokes bolder, and only that one's."""
     from floortopo.imageio import level_paper
     from floortopo.synth import generate_plan
 
@@ -456,6 +456,14 @@ def test_map_darken_ink_reads_a_faint_plan_darkened_for_maps_only(tmp_path):
     assert darkening.map_key(black) == plain.map_key(black) and darkening.map_key(faint) != plain.map_key(faint)
     with pytest.raises(ConfigError, match="map_darken_ink"):
         create_segmenter("unet", weights=str(tmp_path), map_darken_ink="yes").map_classes(black)
+    # map_bolder: the darkened plan's strokes a pixel wider each side; a plan not darkened is left alone
+    bolder = create_segmenter("unet", weights=str(tmp_path), runtime="torch", map_darken_ink=True, map_bolder=True)
+    dark_share = [float((img.mean(2) < 128).mean()) for img in (darkening._darkened(faint), bolder._darkened(faint))]
+    assert dark_share[1] > 1.5 * dark_share[0]
+    assert np.array_equal(bolder._darkened(black), darkening._darkened(black))
+    assert bolder.map_key(black) == plain.map_key(black) and bolder.map_key(faint) != darkening.map_key(faint)
+    with pytest.raises(ConfigError, match="map_bolder"):
+        create_segmenter("unet", weights=str(tmp_path), map_bolder=1).map_classes(black)
 
 
 def test_segmenters_of_the_same_weights_share_one_loaded_network(tmp_path):

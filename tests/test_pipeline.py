@@ -45,7 +45,7 @@ def test_the_readmes_config_example_builds_the_default_pipeline(tmp_path):
     labels = [label for label, _ in pipe.segmenter._built()]
     assert labels == [label for label, _ in AutoSegmenter()._built()]
     assert labels == ["classical", "unet", "unet(map_max_side=1300)", "unet(map_min_side=1000)",
-                      "unet(map_darken_ink=True)"]
+                      "unet(map_darken_ink=True)", "unet(map_darken_ink=True, map_bolder=True)"]
 
 
 @pytest.mark.parametrize("cfg, message", [

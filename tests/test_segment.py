@@ -541,3 +541,19 @@ def test_auto_keeps_a_map_whose_rooms_no_door_joins_over_an_empty_one():
                                      fixed_segmenter("doorless", doorless_mask)), pixels=None)
     auto.map_classes(plan.image)
     assert auto.last_choice == "doorless"
+
+
+def test_auto_maps_faint_hairlines_on_room_fills_by_reading_them_darkened_and_bolder():
+    """A faint synthetic tuning plan: 1 px light grey walls (about 185 of 255) on pastel room fills.
+    No candidate read its walls as drawn (0 of 11 rooms); darkened against the paper alone its fills
+    went dark too (6 rooms). Read against the fill each line lies on, darkened and a pixel bolder each
+    side, unet maps it, and auto keeps that map."""
+    from floortopo.evaluate import score_maps
+    from floortopo.pipeline import Pipeline
+
+    plan = generate_plan("varied", seed=5000, index=9, family="faint")
+    pipe = Pipeline.from_config(ocr="none")
+    score = score_maps(pipe.run(plan.image).map, plan.map)
+    assert pipe.segmenter.last_choice == "unet(map_darken_ink=True, map_bolder=True)"
+    assert score.rooms.truth == 11 and score.rooms.tp >= 10 and score.rooms.fp <= 1, score
+    assert score.doors.tp >= 9, score

@@ -14,7 +14,8 @@ ENTRY_POINT_GROUP = "floortopo.segmenters"
 
 #: name -> (import string, description, weights file or None); metadata here so listing is cheap
 _NEURAL = "floortopo.segment.neural.segmenter:"
-_NEURAL_PARAMS = ["weights", "runtime", "tile", "overlap", "flips", "map_min_side", "map_max_side", "map_darken_ink"]
+_NEURAL_PARAMS = ["weights", "runtime", "tile", "overlap", "flips", "map_min_side", "map_max_side", "map_darken_ink",
+                  "map_bolder"]
 BUILTIN = {
     "classical": ("floortopo.segment.classical:ClassicalSegmenter",
                   "Classical CV: ink binarisation, wall-thickness filters, gap bridging for doors, "

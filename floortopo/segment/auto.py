@@ -13,10 +13,10 @@ The network also runs at other sizes, since no one size reads every plan best: l
 at 1300 px a side as well as at the network's 2048, small plans at 1000 px as well as at its 800
 (``map_max_side``, ``map_min_side``). Chosen on tuning plans (``benchmarks/auto_candidates.py``,
 ``benchmarks/results/auto_candidates.md``): 61 CVC-FP training-family plans rooms 67.8 -> 71.7 %,
-58 R3D train plans 83.7 -> 86.6 %. A plan whose ink is faint at the working size (a light grey scan;
-hairlines of a large CAD plan brought down to 2048 px) is also read with its ink darkened
-(``map_darken_ink``): on the synthetic tuning plans it changes little (rooms 95.9 -> 96.0 %, kept on 2
-of 36), on real-dev's light grey CubiCasa scan it makes the map.
+58 R3D train plans 83.7 -> 86.6 %. A plan whose lines are faint (a light grey scan, a CAD render of
+hairlines on room fills) is also read with them darkened against the fill or paper each lies on, and
+a pixel bolder (``map_darken_ink``): on real-dev's light grey CubiCasa scan it makes the map, and on 10
+faint synthetic tuning plans (varied seed 5000) it raised rooms 112 -> 142 of 151.
 
 Last, classical's and the network's class maps are read together (``UNIONS``, ``union_classes``):
 the walls of both, the doors of both. Where classical reads thin walls that the network misses and
@@ -43,10 +43,11 @@ from .base import Segmenter
 
 
 #: classical first (exact on the drawings it knows), then unet at its own map size, unet with large
-#: plans read at 1300 px and small ones at 1000 px, and unet with faint ink darkened (where a candidate's
-#: map would be unet's own, as within those sizes and on plans drawn in dark ink, it is made once)
+#: plans read at 1300 px and small ones at 1000 px, and unet with faint ink darkened, as it stands and a
+#: pixel bolder (where a candidate's map would be unet's own, as within those sizes and on plans drawn in
+#: dark ink, it is made once)
 CANDIDATES = ("classical", "unet", ("unet", {"map_max_side": 1300}), ("unet", {"map_min_side": 1000}),
-              ("unet", {"map_darken_ink": True}))
+              ("unet", {"map_darken_ink": True}), ("unet", {"map_darken_ink": True, "map_bolder": True}))
 #: maps made of two candidates' class maps at once (see union_classes), after the candidates: where
 #: classical reads thin walls the network misses and the network doors classical cannot see, each
 #: mends the other's map

@@ -38,15 +38,19 @@ class NeuralSegmenter(Segmenter):
         ``map_min_side`` (none: no minimum) and ``max_side``, the resolution they were trained at.
         Pixels (:meth:`segment`) are read at the plan's size within the weights' ``max_side``.
     map_darken_ink : bool
-        For maps, a plan whose ink is faint at that size (:func:`~floortopo.imageio.faint_ink`) has it
-        darkened first (:func:`~floortopo.imageio.darken_ink`).
+        For maps, a plan whose lines are faint (:func:`~floortopo.imageio.faint_ink`: light grey, on white
+        paper or on room fills) has them darkened and its fills whitened (:func:`~floortopo.imageio.darken_ink`)
+        at full size, before it is brought to the working size.
+    map_bolder : bool
+        With ``map_darken_ink``, a plan it darkens is also made a pixel bolder each side at the working
+        size: there a CAD plan's hairlines are as thin as the network reads walls at all.
     """
 
     model_name = ""
 
     def __init__(self, *, weights=None, runtime: str = "auto", tile: int | None = None, overlap: int = 64,
                  flips: int | None = None, map_min_side: int | None = None, map_max_side: int | None = None,
-                 map_darken_ink: bool = False):
+                 map_darken_ink: bool = False, map_bolder: bool = False):
         self.weights = weights
         self.runtime = runtime
         self.tile = tile
@@ -55,6 +59,7 @@ class NeuralSegmenter(Segmenter):
         self.map_min_side = map_min_side
         self.map_max_side = map_max_side
         self.map_darken_ink = map_darken_ink
+        self.map_bolder = map_bolder
         self._model = self._config = self._session = None
         self._network_of = None  # a segmenter whose loaded network and ONNX session this one runs on
 
@@ -102,13 +107,12 @@ class NeuralSegmenter(Segmenter):
     def _segment_all(self, rgbs: list, batch: int, *, for_map: bool = False) -> list[np.ndarray]:
         """Class maps decided with the weights' ``class_bias``, or ``for_map`` with their ``map_bias``
         (which falls back on ``class_bias``)."""
-        from ...imageio import darken_ink, level_paper
+        from ...imageio import level_paper
 
         self._check()
         rgbs = [level_paper(rgb) for rgb in rgbs]  # as in training
-        small = [self._working_image(rgb, for_map) for rgb in rgbs]
-        if for_map and self.map_darken_ink:
-            small = [darken_ink(rgb) for rgb in small]
+        small = [self._darkened(rgb) if for_map and self.map_darken_ink else self._working_image(rgb, for_map)
+                 for rgb in rgbs]
         out = []
         for rgb, probs in zip(rgbs, self._predict_all(small, batch, flips=self._flips(for_map))):
             h, w = rgb.shape[:2]
@@ -141,8 +145,25 @@ class NeuralSegmenter(Segmenter):
         _, config = self._load()
         side = (512, 512) if config.get("input_mode") == "resize512" else \
             _working_shape(rgb.shape[:2], *self._side_limits(True))
+        darkens = self._darkens(rgb)
         return (type(self).__name__, str(self.weights), self.runtime, self._tile_size(), self.overlap,
-                self._flips(True), side, self._darkens(rgb))
+                self._flips(True), side, darkens, darkens and self.map_bolder)
+
+    def _darkened(self, rgb: np.ndarray) -> np.ndarray:
+        """``rgb`` at its map's working size with faint lines darkened (at full size: a hairline brought
+        down first is paler than its plan's level), and with ``map_bolder`` then a pixel bolder each side
+        (faint tuning plans 5, 8 and 9 of varied seed 5000, unet's rooms darkened 5, 1 and 6 of 17, 19 and
+        11; darkened and bolder 17, 17 and 11; but on real-dev's faint scan cubi2, whose lines are 3 px
+        already, 31 spaces with 5 joined, against 17 with 10)."""
+        import cv2
+
+        from ...imageio import darken_ink
+
+        dark = darken_ink(rgb)
+        small = self._working_image(dark, True)
+        if dark is rgb or not self.map_bolder:
+            return small
+        return cv2.erode(small, np.ones((3, 3), np.uint8))
 
     def _darkens(self, rgb: np.ndarray) -> bool:
         """Whether this segmenter's map of ``rgb`` is made from it with its faint ink darkened."""
@@ -150,7 +171,7 @@ class NeuralSegmenter(Segmenter):
 
         if not self.map_darken_ink:
             return False
-        return faint_ink(level_paper(self._working_image(rgb, True))) is not None
+        return faint_ink(level_paper(rgb)) is not None
 
     def _check(self) -> None:
         if self.runtime not in RUNTIMES:
@@ -158,9 +179,10 @@ class NeuralSegmenter(Segmenter):
                               f"Got {self.runtime!r} instead.")
         check_positive(type(self).__name__, tile=self.tile, map_min_side=self.map_min_side,
                        map_max_side=self.map_max_side)
-        if not isinstance(self.map_darken_ink, bool):
-            raise ConfigError(f"The 'map_darken_ink' parameter of {type(self).__name__} must be true or false. "
-                              f"Got {self.map_darken_ink!r} instead.")
+        for key in ("map_darken_ink", "map_bolder"):
+            if not isinstance(getattr(self, key), bool):
+                raise ConfigError(f"The {key!r} parameter of {type(self).__name__} must be true or false. "
+                                  f"Got {getattr(self, key)!r} instead.")
         if self.flips is not None and self.flips not in FLIPS:
             raise ConfigError(f"The 'flips' parameter of {type(self).__name__} must be one of {sorted(FLIPS)}. "
                               f"Got {self.flips!r} instead.")
