@@ -118,11 +118,12 @@ def test_a_cad_export_in_light_lines_on_transparent_paper_reads_dark_on_white(da
 
 
 def test_a_scan_drawn_in_light_grey_keeps_its_rooms_apart(data_dir, default_pipeline):
-    """real-dev's cubi2 (a CubiCasa-style scan whose darkest strokes are light grey, 166 of 255): read
-    as it is, the network finds almost no walls and the map is three spaces, the living room (OH)
-    outside every one. Auto's candidate that reads it with its ink darkened (``map_darken_ink``) makes
-    the map kept: five rooms named on the plan are each their own space (points placed by hand on their
-    names; the kitchen still joins the hall). The plan prompted the rule: a regression test."""
+    """real-dev's cubi2 (a CubiCasa-style scan whose lines are light grey, 185 of 255): read as it is,
+    the network finds almost no walls and the map is three spaces, the living room (OH) outside every
+    one. Auto's candidate that reads it with its ink darkened (``map_darken_ink``; not the one that also
+    makes it bolder: its lines are 3 px already) makes the map kept: five points placed by hand on names
+    printed on the plan each fall in a space of their own (the bathroom PH's now in the corridor the
+    kitchen and hall make). The plan prompted the rule: a regression test."""
     names = {"OH": (300, 130), "MH": (1190, 735), "WC": (745, 555), "VH": (740, 645), "PH": (875, 215)}
     result = default_pipeline.run(data_dir / "real-dev" / "cubicasa-style" / "cubi2.png")
     spaces = {name: int(result.rooms[y, x]) for name, (x, y) in names.items()}
