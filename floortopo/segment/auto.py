@@ -114,13 +114,18 @@ class AutoSegmenter(Segmenter):
         if self.pixels is not None and self.pixels not in names:
             raise ConfigError(f"The 'pixels' parameter of AutoSegmenter must be None or one of the candidates' names "
                               f"{names}. Got {self.pixels!r} instead.")
+        self._unions(names)
+        return self._segmenters
+
+    def _unions(self, names: list) -> tuple:
+        """The pairs of candidates (by ``names``) whose class maps are read together: ``unions``, or
+        those of :data:`UNIONS` whose two candidates are among ``names``."""
         unions = tuple(u for u in UNIONS if set(u) <= set(names)) if self.unions is None else self.unions
         if not isinstance(unions, (list, tuple)) or \
                 not all(isinstance(u, (list, tuple)) and len(u) == 2 and set(u) <= set(names) for u in unions):
             raise ConfigError(f"The 'unions' parameter of AutoSegmenter must be a list of pairs of the candidates' "
                               f"names {names}. Got {self.unions!r} instead.")
-        self._pairs = unions
-        return self._segmenters
+        return tuple(tuple(u) for u in unions)
 
     def _segment(self, rgb: np.ndarray) -> np.ndarray:
         """The ``pixels`` candidate's own segmentation, or (``pixels=None``) the kept map's candidate's."""
@@ -152,8 +157,9 @@ class AutoSegmenter(Segmenter):
                 made[key] = classes, map_features(build_map(classes))
             outcomes.append(made[key])
         names = [name for name, _ in built]
-        parts = [(name,) for name in names] + list(self._pairs)
-        for a, b in self._pairs:
+        pairs = self._unions(names)
+        parts = [(name,) for name in names] + list(pairs)
+        for a, b in pairs:
             classes = union_classes(outcomes[names.index(a)][0], outcomes[names.index(b)][0])
             outcomes.append((classes, map_features(build_map(classes))))
         weights = dict(isolated_weight=self.isolated_weight, lumped_weight=self.lumped_weight)
