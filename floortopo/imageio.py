@@ -184,6 +184,8 @@ def paper_background(lum: np.ndarray, *, side: int = 1024) -> np.ndarray:
     and tint under them; found on a copy at most ``side`` px a side and brought back up (it varies slowly)."""
     import cv2
 
+    if lum.ndim != 2 or lum.dtype != np.uint8:
+        raise InvalidImageError(f"paper_background expects an (H, W) uint8 luminance array, got {lum.dtype} {lum.shape}")
     h, w = lum.shape
     scale = min(1.0, side / max(h, w))
     small = lum if scale == 1.0 else cv2.resize(lum, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
@@ -199,6 +201,8 @@ def flattened(rgb: np.ndarray) -> np.ndarray:
     against white as it is against the fill or tint it lies on, and fills and tint are white."""
     import cv2
 
+    if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+        raise InvalidImageError(f"flattened expects an (H, W, 3) uint8 RGB array, got {rgb.dtype} {rgb.shape}")
     lum = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
     return cv2.divide(lum, paper_background(lum), scale=255)  # saturates at white
 

@@ -123,7 +123,7 @@ def test_darken_ink_reads_faint_lines_on_room_fills_against_the_fill():
     """A plan of light grey hairlines (190 of 255) on pastel room fills (217-248): the fills are no ink,
     so the darkened plan has dark lines on white, fills gone, where stretching from the paper alone
     darkened the fills with the lines."""
-    from floortopo.imageio import darken_ink, faint_ink
+    from floortopo.imageio import darken_ink, faint_ink, flattened, paper_background
     from floortopo.synth import generate_plan
 
     plan = generate_plan("varied", seed=5000, index=9, family="faint")  # a tuning plan
@@ -134,6 +134,10 @@ def test_darken_ink_reads_faint_lines_on_room_fills_against_the_fill():
     inside = plan.mask == 0
     inside[:, : plan.image.shape[1] // 10] = False  # the margin: paper, not fill
     assert dark[walls].mean() < 110 and np.median(dark[inside]) >= 250
+    with pytest.raises(InvalidImageError, match=r"\(H, W, 3\) uint8"):
+        flattened(plan.image[..., 0])
+    with pytest.raises(InvalidImageError, match=r"\(H, W\) uint8"):
+        paper_background(plan.image)
 
 
 def blueprint(rgb: np.ndarray) -> np.ndarray:

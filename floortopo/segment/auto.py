@@ -14,9 +14,10 @@ at 1300 px a side as well as at the network's 2048, small plans at 1000 px as we
 (``map_max_side``, ``map_min_side``). Chosen on tuning plans (``benchmarks/auto_candidates.py``,
 ``benchmarks/results/auto_candidates.md``): 61 CVC-FP training-family plans rooms 67.8 -> 71.7 %,
 58 R3D train plans 83.7 -> 86.6 %. A plan whose lines are faint (a light grey scan, a CAD render of
-hairlines on room fills) is also read with them darkened against the fill or paper each lies on, and
-a pixel bolder (``map_darken_ink``): on real-dev's light grey CubiCasa scan it makes the map, and on 10
-faint synthetic tuning plans (varied seed 5000) it raised rooms 112 -> 142 of 151.
+hairlines on room fills) is also read with them darkened against the fill or paper each lies on
+(``map_darken_ink``), and so again a pixel bolder (``map_bolder``: hairlines gain, lines thick already
+lose): on real-dev's light grey CubiCasa scan the first makes the map, and on 10 faint synthetic tuning
+plans (varied seed 5000) the two raised rooms 112 -> 142 of 151.
 
 Last, classical's and the network's class maps are read together (``UNIONS``, ``union_classes``):
 the walls of both, the doors of both. Where classical reads thin walls that the network misses and
