@@ -24,7 +24,7 @@ from pathlib import Path
 from floortopo.datasets import CVCFP
 from floortopo.evaluate import RegionScore, TopologyScore, corridors_as_rooms, score_maps, score_regions
 from floortopo.pipeline import Pipeline
-from floortopo.segment.auto import AutoSegmenter
+from floortopo.segment.auto import CANDIDATES, AutoSegmenter
 
 DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 LISTS = {"classical, unet": ("classical", "unet"),
@@ -32,7 +32,8 @@ LISTS = {"classical, unet": ("classical", "unet"),
          **{f"+ unet at {side} px": ("classical", "unet", ("unet", {"map_max_side": 1300}),
                                      ("unet", {"map_min_side": side})) for side in (900, 1000, 1200)},
          "+ unet with faint ink darkened": ("classical", "unet", ("unet", {"map_max_side": 1300}),
-                                            ("unet", {"map_min_side": 1000}), ("unet", {"map_darken_ink": True}))}
+                                            ("unet", {"map_min_side": 1000}), ("unet", {"map_darken_ink": True})),
+         "+ unet darkened and bolder (shipped)": CANDIDATES}
 
 
 def plans(which: str):
