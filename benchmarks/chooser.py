@@ -6,7 +6,7 @@
 For plans of *tuning* sets only (varied style seed 5000, hospital/residential presets seed 9600, the
 last tenth of R3D's train split, CVC-FP's training families), each segmenter's map (OCR off) is
 scored against the truth and described by the features the rule may use (see
-``floortopo.graph.topology.map_features``). Candidate rules are then scored on these rows
+``floortopo.graph.plausibility.map_features``). Candidate rules are then scored on these rows
 (``benchmarks/results/chooser.md``) and the best one set as ``AutoSegmenter``'s defaults by hand;
 test sets never enter.
 """
@@ -26,7 +26,8 @@ from floortopo.datasets import CVCFP, R3D
 from floortopo.datasets.cvcfp import VALIDATION_FAMILIES, style_family
 from floortopo.datasets.truth import truth_map_from_labels
 from floortopo.evaluate import corridors_as_rooms, score_maps
-from floortopo.graph.topology import build_map, map_features
+from floortopo.graph.plausibility import map_features
+from floortopo.graph.topology import build_map
 from floortopo.metrics import confusion, scores
 from floortopo.pipeline import Pipeline
 from floortopo.segment import create_segmenter

@@ -5,7 +5,8 @@
 inputs' relative paths. A plan whose map is newer than its image (and than the config file, when
 the config is one) and was made with the same configuration is skipped, so a second run only maps
 what is new; ``force=True`` redoes all. ``OUT/summary.csv`` lists every plan with its status
-(mapped, skipped, failed), room and door counts, seconds and error. Outputs are written atomically.
+(mapped, skipped, failed), room and door counts, the codes of its map's warnings (see
+:func:`~floortopo.graph.plausibility.map_warnings`), seconds and error. Outputs are written atomically.
 
 Engines: ``local`` (a process pool; the default) and ``dask`` (a ``dask.distributed`` cluster, or a
 ``LocalCluster`` when no scheduler address is given; ``pip install -e ".[dask]"``). Each worker maps
@@ -86,7 +87,7 @@ def map_one(job: Job, out: str, config, overlay: bool) -> dict:
     from .pipeline import Pipeline
 
     t0 = time.perf_counter()
-    row = {"plan": job.image, "status": "failed", "rooms": "", "doors": "", "seconds": "", "error": ""}
+    row = {"plan": job.image, "status": "failed", "rooms": "", "doors": "", "warnings": "", "seconds": "", "error": ""}
     try:
         key = repr(config)
         if key not in _PIPELINES:
@@ -97,7 +98,8 @@ def map_one(job: Job, out: str, config, overlay: bool) -> dict:
         result.save(target)
         if picture is not None:
             save_png(Path(out) / f"{job.name}_overlay.png", picture)
-        row.update(status="mapped", rooms=len(result.map.nodes_of("room")), doors=len(result.map.nodes_of("door")))
+        row.update(status="mapped", rooms=len(result.map.nodes_of("room")), doors=len(result.map.nodes_of("door")),
+                   warnings=" ".join(w["code"] for w in result.map.meta.get("warnings", [])))
     except Exception as exc:  # noqa: BLE001 -- one bad plan, whatever broke, must not end the batch
         row["error"] = f"{type(exc).__name__}: {exc}"
     row["seconds"] = round(time.perf_counter() - t0, 2)
@@ -163,8 +165,8 @@ def map_plans(inputs, out, *, config=None, overrides: dict | None = None, worker
     rows, todo = {}, []
     for job in jobs:
         if not force and same_config and _up_to_date(job, out, config_file, overlay):
-            rows[job.image] = {"plan": job.image, "status": "skipped", "rooms": "", "doors": "", "seconds": 0,
-                               "error": "", "peak_mib": 0.0}
+            rows[job.image] = {"plan": job.image, "status": "skipped", "rooms": "", "doors": "", "warnings": "",
+                               "seconds": 0, "error": "", "peak_mib": 0.0}
         else:
             todo.append(job)
     write_atomic(stamp_path, json.dumps(stamp).encode())
@@ -225,7 +227,7 @@ def _write_summary(path: Path, rows: list) -> None:
     from .imageio import write_atomic
 
     buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=["plan", "status", "rooms", "doors", "seconds", "error"],
+    writer = csv.DictWriter(buf, fieldnames=["plan", "status", "rooms", "doors", "warnings", "seconds", "error"],
                             extrasaction="ignore")
     writer.writeheader()
     writer.writerows(rows)

@@ -175,6 +175,8 @@ def _map(args) -> int:
         save_png(args.overlay, picture)
     counts = {k: len(result.map.nodes_of(k)) for k in ("room", "corridor", "door", "opening", "intersection")}
     print(f"{args.output}: " + ", ".join(f"{v} {k}s" for k, v in counts.items()))
+    for warning in result.map.meta.get("warnings", []):
+        print(f"floortopo: warning: {warning['message']}", file=sys.stderr)
     if args.timings:
         for stage, seconds in result.timings.items():
             print(f"{stage:>14}: {seconds * 1000:8.1f} ms", file=sys.stderr)

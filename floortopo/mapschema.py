@@ -43,7 +43,8 @@ class FloorMap:
     nodes: list[dict] = field(default_factory=list)
     edges: list[dict] = field(default_factory=list)
     units: str = "px"
-    meta: dict = field(default_factory=dict)  # free-form facts about the plan (a synthetic plan's style)
+    meta: dict = field(default_factory=dict)  # free-form facts about the plan (a synthetic plan's style); "warnings":
+    # [{"code", "message"}] where the map has probably collapsed (see graph.plausibility.map_warnings)
     scale: dict | None = None  # {"m_per_px", "source" (SCALE_SOURCES), "confidence" (0-1)}, when known
 
     @property
@@ -142,6 +143,10 @@ def validate(doc: dict) -> None:
         raise SchemaError(f"units must be 'px', got {doc.get('units')!r}")
     if not isinstance(doc.get("meta", {}), dict):
         raise SchemaError(f"'meta' must be an object, got {doc.get('meta')!r}")
+    warnings = doc.get("meta", {}).get("warnings", [])
+    if not isinstance(warnings, list) or not all(isinstance(w, dict) and isinstance(w.get("code"), str) and
+                                                 isinstance(w.get("message"), str) for w in warnings):
+        raise SchemaError(f"'meta.warnings' must be a list of {{'code': str, 'message': str}}, got {warnings!r}")
     if doc.get("scale") is not None:
         _check_scale(doc["scale"])
     nodes, edges = doc.get("nodes"), doc.get("edges")

@@ -80,6 +80,7 @@ class Pipeline:
 
     def run(self, image) -> MapResult:
         """Map one plan given as a path, an ndarray or a PIL image."""
+        from .graph.plausibility import map_warnings
         from .graph.stairs import mark_stairs
         from .graph.topology import build_map
         from .imageio import light_paper, load_image
@@ -108,6 +109,9 @@ class Pipeline:
         timings["ocr_reread"] = time.perf_counter() - t0
         mark_stairs(topo.map, drawn)  # treads drawn on the floor: stairs, named or not
         topo.map.scale = self._scale(topo.map, texts, drawn)
+        warnings = map_warnings(topo)  # a map that has probably collapsed says so
+        if warnings:
+            topo.map.meta["warnings"] = warnings
         return MapResult(topo.map, classes, texts, rgb, topo.rooms, timings)
 
     def _scale(self, fmap, texts, rgb) -> dict | None:

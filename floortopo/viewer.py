@@ -181,6 +181,9 @@ def render_html(fmap, image: np.ndarray, *, title: str = "floortopo map") -> str
     doc = {"nodes": [{k: n.get(k) for k in ("id", "kind", "x", "y", "name", "number")} for n in fmap.nodes if "x" in n],
            "edges": [{"source": e["source"], "target": e["target"], "length_px": e.get("length_px", 0)}
                      for e in fmap.edges], "scale": fmap.scale}
+    warnings = "".join(f"<li>{esc(w.get('message', ''))}</li>" for w in fmap.meta.get("warnings", []))
+    alert = f'<div role="alert"><h2 style="font-size:1em">This map may be wrong</h2><ul>{warnings}</ul></div>' \
+        if warnings else ""
     data = json.dumps(doc).replace("</", "<\\/")
     routes = json.dumps(_precomputed(fmap)).replace("</", "<\\/")
     return f"""<!DOCTYPE html>
@@ -188,7 +191,7 @@ def render_html(fmap, image: np.ndarray, *, title: str = "floortopo map") -> str
 <meta name="viewport" content="width=device-width, initial-scale=1"><style>{_STYLE}</style></head>
 <body><nav id="side" aria-label="Rooms and routes">
 <h1 style="font-size:1.2em">{esc(title)}</h1>
-<label for="q">Find a room</label><br><input id="q" type="search" autocomplete="off" style="width:95%">
+{alert}<label for="q">Find a room</label><br><input id="q" type="search" autocomplete="off" style="width:95%">
 <p><button id="contrast">High contrast</button> <button id="zin" aria-label="Zoom in">+</button>
 <button id="zout" aria-label="Zoom out">&minus;</button></p>
 <p id="status" role="status" aria-live="polite"></p>

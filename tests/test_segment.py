@@ -465,7 +465,8 @@ def test_auto_counts_rooms_lumped_into_one_space_against_a_map():
     still joined) loses to one that reads every wall but also walls off a dozen pockets no door
     reaches, even when it comes first: on the counts of spaces alone it would win (CVC-FP 3.png,
     Cleveland Union Terminal)."""
-    from floortopo.graph.topology import build_map, map_features
+    from floortopo.graph.plausibility import map_features
+    from floortopo.graph.topology import build_map
     from floortopo.segment.auto import AutoSegmenter
     from floortopo.synth import generate_plan
 
@@ -526,7 +527,8 @@ def test_auto_keeps_a_map_whose_rooms_no_door_joins_over_an_empty_one():
     """A segmenter that reads every wall but no door (each room on its own: joined 1 of about 20
     spaces, a score below zero) still beats one that sees nothing, which comes first (faint tuning
     plans of seed 5300: classical's empty map once beat unet's map of 11 rooms)."""
-    from floortopo.graph.topology import build_map, map_features
+    from floortopo.graph.plausibility import map_features
+    from floortopo.graph.topology import build_map
     from floortopo.segment.auto import AutoSegmenter, kept_candidate
     from floortopo.synth import generate_plan
 

@@ -380,28 +380,3 @@ def _nearest_intersections(g, chains, point):
     k = int(np.argmin(np.hypot(*(points - np.asarray(point, float)).T)))
     a, b, _, _ = g.edges[edge_of[k]]
     return ([a] if a == b else [a, b]), int(edge_of[k]), float(arc[k])
-
-
-def joined_spaces(fmap) -> int:
-    """How many spaces the largest set joined by doors holds: the part of the map one can walk around."""
-    import networkx as nx
-
-    g = nx.Graph()
-    g.add_nodes_from(n["id"] for n in fmap.nodes if n["kind"] in ("room", "corridor"))
-    for d in fmap.nodes_of("door"):
-        if len(d.get("rooms", ())) == 2:
-            g.add_edge(*d["rooms"])
-    return max((len(c) for c in nx.connected_components(g)), default=0)
-
-
-def map_features(built) -> dict:
-    """What a map says about its own plausibility, with no truth, for a :class:`Topology` or a
-    pipeline result: how many spaces it has, how many of them one can walk between (the largest set
-    joined by doors), how many doors, how much of the plan is enclosed space, and how much of that
-    space its largest space holds (a segmenter that misses walls lumps rooms into one)."""
-    fmap, labels = built.map, built.rooms
-    areas = np.bincount(labels.ravel())[1:]
-    return {"spaces": len(fmap.nodes_of("room")) + len(fmap.nodes_of("corridor")), "joined": joined_spaces(fmap),
-            "doors": len(fmap.nodes_of("door")), "openings": len(fmap.nodes_of("opening")),
-            "enclosed": round(float((labels > 0).mean()), 4),
-            "largest": round(float(areas.max() / areas.sum()), 4) if areas.sum() else 0.0}

@@ -144,7 +144,8 @@ class AutoSegmenter(Segmenter):
 
     def _choose(self, rgb: np.ndarray) -> tuple[tuple, np.ndarray]:
         """(names of the candidate kept, or of a union's two, and its class map for maps)."""
-        from ..graph.topology import build_map, map_features
+        from ..graph.plausibility import map_features
+        from ..graph.topology import build_map
 
         built = self._built()
         made = {}  # map_key -> (class map, its features): candidates that make the same map make it once
@@ -206,7 +207,7 @@ def _candidate(spec) -> tuple:
 
 
 def kept_candidate(features, *, isolated_weight: float, lumped_weight: float, margin: float) -> int:
-    """Which of the candidates, given as their maps' :func:`~floortopo.graph.topology.map_features` in
+    """Which of the candidates, given as their maps' :func:`~floortopo.graph.plausibility.map_features` in
     order of preference, auto keeps. A map's score is ``joined - isolated_weight * (spaces - joined)``,
     less ``lumped_weight`` times the share of the enclosed space its largest space holds of that
     score's size; a later candidate must beat the best earlier one by ``margin`` times its size. A map
