@@ -21,6 +21,9 @@ import numpy as np
 FEW_SPACES = 2
 #: one space holding at least this share of the enclosed floor: walls between rooms were missed
 LUMPED_SHARE = 0.8
+#: spaces that doors join to at most this many others, apart from the rest of the map, are cut off;
+#: a larger set apart is a part of its own (another floor drawn on the same sheet)
+CUT_OFF = 2
 #: an unreachable-spaces warning names at most this many of them
 NAMED = 5
 
@@ -58,7 +61,8 @@ def map_features(built) -> dict:
 def map_warnings(built) -> list[dict]:
     """``[{"code", "message"}]`` for a :class:`~floortopo.graph.topology.Topology` or a pipeline
     result: ``few_spaces`` and ``lumped`` where the map has probably collapsed (see the module's
-    note), ``unreachable`` where spaces have no door to the rest of the map (no route reaches them)."""
+    note), ``unreachable`` where spaces have no door to the rest of the map, alone or with at most
+    :data:`CUT_OFF` others (no route reaches them)."""
     f = map_features(built)
     out = []
     if f["spaces"] <= FEW_SPACES:
@@ -70,7 +74,7 @@ def map_warnings(built) -> list[dict]:
         out.append({"code": "lumped", "message": f"one space holds {f['largest']:.0%} of the floor: walls between "
                                                  "rooms were probably missed, so rooms run together; try another "
                                                  "segmenter (--segmenter)"})
-    cut = [s for group in _walkable_sets(built.map)[1:] for s in sorted(group)]
+    cut = [s for group in _walkable_sets(built.map)[1:] if len(group) <= CUT_OFF + 1 for s in sorted(group)]
     if cut and f["spaces"] > FEW_SPACES:
         names = [built.map.node(s).get("name") or s for s in cut[:NAMED]]
         more = f" and {len(cut) - NAMED} more" if len(cut) > NAMED else ""
