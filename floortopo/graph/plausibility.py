@@ -4,12 +4,12 @@ and the warnings a map carries where it has probably collapsed.
 A map that misses a plan's walls is not empty, it is wrong: one space over the whole floor, or a
 space or two where there are ten rooms. It would route a person through walls without a word, so
 such a map says so (``map.meta["warnings"]``; ``floortopo map`` prints them). The two collapse
-rules were chosen on the maps of tuning plans (auto's and classical's of R3D train's 58, auto's of
-CVC-FP's first 24 training plans, the synthetic 36 and varied seed 5000's faint, hairline and
-outline families, classical's of CVC-FP's first 12; 194 maps): they flag 36 of the 46 maps that
-find under half the rooms, none of the 28 that find half to 80 %, and 1 of the 120 that find more
-(a flat whose open living space is 81 % of its floor). ``benchmarks/results/map_warnings.md`` has
-those counts and the held-out ones.
+rules were chosen on the maps of tuning plans (``benchmarks/map_warnings.py --tuning``: auto's and
+classical's of R3D train's 58, the synthetic 36 and CVC-FP's first 12 training plans): they flag 38
+of the 50 maps there that find under half the rooms, none of the 38 that find half to 80 %, and 1 of
+the 124 that find more (a flat whose open living space is 81 % of its floor). Held out (R3D test,
+CVC-FP validation, synthetic test seed 777; auto's, classical's and cefrn's maps): 54 of 73, 1 of 45
+and 2 of 161 (``benchmarks/results/map_warnings.md``).
 """
 
 from __future__ import annotations
