@@ -23,9 +23,9 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
 from floortopo.evaluate import corridors_as_rooms, score_maps  # noqa: E402
+from floortopo.graph.plausibility import COLLAPSE  # noqa: E402
 from floortopo.pipeline import Pipeline  # noqa: E402
 
-COLLAPSE = ("few_spaces", "lumped")
 BANDS = ("under 50 %", "50-80 %", "80 % or more")
 
 

@@ -326,14 +326,17 @@ def _route(args) -> int:
 
         if scale is not None or args.overlay:
             raise ConfigError("--scale and --overlay apply to one map; a building file gives each floor's scale")
-        result = route_building(load_building(args.map), args.start, args.goal, step_free=args.step_free)
+        building = load_building(args.map)
+        result = route_building(building, args.start, args.goal, step_free=args.step_free)
         fmap = None
+        maps = [(f"floor {f.name}: ", f.map) for f in building.floors]
     else:
         from .mapschema import read_map
         from .navigation import route
 
         fmap = read_map(args.map)
         result = route(fmap, args.start, args.goal, step_free=args.step_free, m_per_px=scale)
+        maps = [("", fmap)]
     picture = None
     if args.overlay:
         from .imageio import load_image
@@ -345,6 +348,12 @@ def _route(args) -> int:
                               f"{fmap.width}x{fmap.height} plan")
         picture = route_overlay(image, fmap, result.path)
     print(json.dumps(result.to_dict(), indent=1) if args.json else result.text())
+    from .graph.plausibility import COLLAPSE
+
+    for where, m in maps:  # a route on a map that has probably collapsed may lead through walls
+        for warning in m.meta.get("warnings", []):
+            if warning["code"] in COLLAPSE:
+                print(f"floortopo: warning: {where}this map may be wrong: {warning['message']}", file=sys.stderr)
     if picture is not None:
         from .imageio import save_png
 

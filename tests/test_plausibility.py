@@ -115,3 +115,20 @@ def test_malformed_warnings_are_a_schema_error(warnings):
     doc["meta"] = {"warnings": warnings}
     with pytest.raises(SchemaError, match="meta.warnings"):
         validate(doc)
+
+
+def test_a_route_on_a_collapsed_map_comes_with_the_maps_warning(tmp_path, capsys):
+    built = build_map(row_of_rooms([600, 40, 40], doors={0, 1}))
+    built.map.meta["warnings"] = map_warnings(built)
+    (tmp_path / "map.json").write_text(built.map.to_json())
+    rooms = sorted(built.map.nodes_of("room") + built.map.nodes_of("corridor"), key=lambda n: n["x"])
+    assert main(["route", str(tmp_path / "map.json"), "--from", rooms[0]["id"], "--to", rooms[-1]["id"]]) == 0
+    out = capsys.readouterr()
+    assert "You have arrived" in out.out
+    assert "floortopo: warning: this map may be wrong: one space holds 8" in out.err
+    even = build_map(row_of_rooms([80, 80, 80], doors={0, 1}))
+    even.map.meta["warnings"] = map_warnings(even)
+    (tmp_path / "even.json").write_text(even.map.to_json())
+    rooms = sorted(even.map.nodes_of("room") + even.map.nodes_of("corridor"), key=lambda n: n["x"])
+    assert main(["route", str(tmp_path / "even.json"), "--from", rooms[0]["id"], "--to", rooms[-1]["id"]]) == 0
+    assert "warning" not in capsys.readouterr().err

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+#: the codes of the warnings that say the map itself has probably collapsed (the rest are facts about it)
+COLLAPSE = ("few_spaces", "lumped")
 #: at most this many spaces: the plan's walls were probably not read (every map of a tuning plan
 #: with two spaces or fewer found under half its rooms)
 FEW_SPACES = 2
