@@ -317,6 +317,7 @@ def _route(args) -> int:
 
     from .config import check_scale
     from .errors import ConfigError
+    from .graph.plausibility import COLLAPSE
 
     if args.overlay and not (args.overlay.lower().endswith(".png") and args.image):
         raise ConfigError("--overlay needs a .png path and --image PLAN (the picture to draw the route on)")
@@ -348,8 +349,6 @@ def _route(args) -> int:
                               f"{fmap.width}x{fmap.height} plan")
         picture = route_overlay(image, fmap, result.path)
     print(json.dumps(result.to_dict(), indent=1) if args.json else result.text())
-    from .graph.plausibility import COLLAPSE
-
     for where, m in maps:  # a route on a map that has probably collapsed may lead through walls
         for warning in m.meta.get("warnings", []):
             if warning["code"] in COLLAPSE:
