@@ -296,7 +296,17 @@ def _export(args) -> int:
     else:
         raise ConfigError(f"output must end in .geojson, .graphml or .imdf.zip, got {args.output!r}")
     print(f"wrote {args.output}")
+    _warn_collapsed(fmap)
     return 0
+
+
+def _warn_collapsed(fmap, where: str = "") -> None:
+    """The map's collapse warnings on stderr (see graph.plausibility): what is made from it is in doubt."""
+    from .graph.plausibility import COLLAPSE
+
+    for warning in fmap.meta.get("warnings", []):
+        if warning["code"] in COLLAPSE:
+            print(f"floortopo: warning: {where}this map may be wrong: {warning['message']}", file=sys.stderr)
 
 
 def _view(args) -> int:
@@ -317,7 +327,6 @@ def _route(args) -> int:
 
     from .config import check_scale
     from .errors import ConfigError
-    from .graph.plausibility import COLLAPSE
 
     if args.overlay and not (args.overlay.lower().endswith(".png") and args.image):
         raise ConfigError("--overlay needs a .png path and --image PLAN (the picture to draw the route on)")
@@ -350,9 +359,7 @@ def _route(args) -> int:
         picture = route_overlay(image, fmap, result.path)
     print(json.dumps(result.to_dict(), indent=1) if args.json else result.text())
     for where, m in maps:  # a route on a map that has probably collapsed may lead through walls
-        for warning in m.meta.get("warnings", []):
-            if warning["code"] in COLLAPSE:
-                print(f"floortopo: warning: {where}this map may be wrong: {warning['message']}", file=sys.stderr)
+        _warn_collapsed(m, where)
     if picture is not None:
         from .imageio import save_png
 

@@ -117,7 +117,7 @@ def test_malformed_warnings_are_a_schema_error(warnings):
         validate(doc)
 
 
-def test_a_route_on_a_collapsed_map_comes_with_the_maps_warning(tmp_path, capsys):
+def test_a_route_or_export_of_a_collapsed_map_comes_with_the_maps_warning(tmp_path, capsys):
     built = build_map(row_of_rooms([600, 40, 40], doors={0, 1}))
     built.map.meta["warnings"] = map_warnings(built)
     (tmp_path / "map.json").write_text(built.map.to_json())
@@ -126,6 +126,8 @@ def test_a_route_on_a_collapsed_map_comes_with_the_maps_warning(tmp_path, capsys
     out = capsys.readouterr()
     assert "You have arrived" in out.out
     assert "floortopo: warning: this map may be wrong: one space holds 8" in out.err
+    assert main(["export", str(tmp_path / "map.json"), "-o", str(tmp_path / "map.geojson")]) == 0
+    assert "this map may be wrong: one space holds 8" in capsys.readouterr().err
     even = build_map(row_of_rooms([80, 80, 80], doors={0, 1}))
     even.map.meta["warnings"] = map_warnings(even)
     (tmp_path / "even.json").write_text(even.map.to_json())
