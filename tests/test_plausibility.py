@@ -56,8 +56,8 @@ def test_rooms_run_into_one_space_are_lumped_and_a_map_of_one_space_has_too_few(
     assert codes(build_map(row_of_rooms([300], doors=set()))) == ["few_spaces"]
     nothing = build_map(np.zeros((100, 100), np.uint8))
     assert [w["message"] for w in map_warnings(nothing)] == [
-        "no room or corridor was found: if the plan has more rooms, its walls were not read; try another "
-        "segmenter (--segmenter)"]
+        "no room or corridor was found: the plan's walls were not read (or the image is no floor plan); try "
+        "another segmenter (--segmenter)"]
 
 
 def test_spaces_no_door_reaches_are_named_as_unreachable():
