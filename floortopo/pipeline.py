@@ -29,6 +29,12 @@ class MapResult:
     timings: dict = field(default_factory=dict)
 
     @property
+    def warnings(self) -> list[dict]:
+        """``[{"code", "message"}]``: what the map says of its own plausibility (see
+        :func:`~floortopo.graph.plausibility.map_warnings`); empty for a map that holds together."""
+        return list(self.map.meta.get("warnings", []))
+
+    @property
     def graph(self):
         """The map as a ``networkx.Graph``."""
         return self.map.to_networkx()

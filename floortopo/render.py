@@ -43,7 +43,27 @@ def overlay(image: np.ndarray, fmap: FloorMap, *, rooms: np.ndarray | None = Non
         if n["kind"] in ("room", "corridor") and n.get("name"):
             cv2.putText(out, n["name"][:24], (c[0] + r + 2, c[1] - r), cv2.FONT_HERSHEY_SIMPLEX, 0.4 * scale,
                         (20, 20, 20), max(1, int(scale)), cv2.LINE_AA)
+    _collapse_banner(out, fmap, scale)
     return out
+
+
+def _collapse_banner(out: np.ndarray, fmap: FloorMap, scale: float) -> None:
+    """A red band across the top of ``out`` (in place) where the map says it has probably collapsed
+    (see :func:`~floortopo.graph.plausibility.map_warnings`): whoever looks at the picture sees it."""
+    import cv2
+
+    from .graph.plausibility import COLLAPSE
+
+    codes = [w["code"] for w in fmap.meta.get("warnings", []) if w["code"] in COLLAPSE]
+    if not codes:
+        return
+    text = "MAP MAY BE WRONG: " + ("rooms run together" if "lumped" in codes else "walls not read")
+    size = 0.5 * scale
+    (tw, th), base = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, size, max(1, int(scale)))
+    band = min(out.shape[0], th + base + int(8 * scale))
+    out[:band] = (200, 30, 30)
+    cv2.putText(out, text, (int(4 * scale), band - base - int(3 * scale)), cv2.FONT_HERSHEY_SIMPLEX, size,
+                (255, 255, 255), max(1, int(scale)), cv2.LINE_AA)
 
 
 def route_overlay(image: np.ndarray, fmap: FloorMap, path) -> np.ndarray:

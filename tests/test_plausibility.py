@@ -134,3 +134,15 @@ def test_a_route_or_export_of_a_collapsed_map_comes_with_the_maps_warning(tmp_pa
     rooms = sorted(even.map.nodes_of("room") + even.map.nodes_of("corridor"), key=lambda n: n["x"])
     assert main(["route", str(tmp_path / "even.json"), "--from", rooms[0]["id"], "--to", rooms[-1]["id"]]) == 0
     assert "warning" not in capsys.readouterr().err
+
+
+def test_the_overlay_of_a_collapsed_map_has_a_red_band_and_the_result_lists_its_warnings(blank_plan):
+    from floortopo.pipeline import Pipeline
+
+    pipe = Pipeline.from_config({"segmenter": "auto", "ocr": "none"})
+    blank = pipe.run(blank_plan)
+    assert [w["code"] for w in blank.warnings] == ["few_spaces"]
+    picture = blank.overlay()
+    assert picture.shape == blank.image.shape and tuple(picture[1, -2]) == (200, 30, 30)
+    good = pipe.run(generate_plan("hospital", seed=41).image)
+    assert good.warnings == [] and tuple(good.overlay()[1, -2]) != (200, 30, 30)
