@@ -87,6 +87,7 @@ class Pipeline:
     def run(self, image) -> MapResult:
         """Map one plan given as a path, an ndarray or a PIL image."""
         from .graph.plausibility import map_warnings
+        from .graph.semantic import naming_texts
         from .graph.stairs import mark_stairs
         from .graph.topology import build_map
         from .imageio import light_paper, load_image
@@ -109,9 +110,10 @@ class Pipeline:
         timings.update(topo.timings)
         t0 = time.perf_counter()
         more = self._reread_unnamed(drawn, topo.map) if self.config.ocr_reread else []
-        if more:  # small names the whole-plan pass missed, read again enlarged
-            texts = merge_texts(texts, more)
-            topo = build_map(classes, texts, self.config.graph)
+        merged = merge_texts(texts, more)  # small names the whole-plan pass missed, read again enlarged
+        if len(naming_texts(merged)) > len(naming_texts(texts)):  # the map changes only where a name came
+            topo = build_map(classes, merged, self.config.graph)
+        texts = merged  # figures read again count towards the scale all the same
         timings["ocr_reread"] = time.perf_counter() - t0
         mark_stairs(topo.map, drawn)  # treads drawn on the floor: stairs, named or not
         topo.map.scale = self._scale(topo.map, texts, drawn)

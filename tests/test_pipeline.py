@@ -128,3 +128,33 @@ def test_a_blueprint_is_mapped_like_the_plan_drawn_dark_on_light():
     assert spaces(printed.map) == spaces(drawn.map) == spaces(plan.map)
     assert len(printed.map.nodes_of("door")) >= len(plan.map.nodes_of("door")) - 1
     assert np.array_equal(printed.image, blueprint(plan.image))  # the result shows the plan as it came
+
+
+@pytest.mark.parametrize("reread, builds", [("3.20 x 2.10m", 1), ("Linen", 2)])
+def test_the_map_is_built_again_after_the_reread_only_where_it_read_a_name(monkeypatch, reread, builds):
+    """Rooms left unnamed are read again enlarged; only a name (or number) read there can change
+    the map, so figures alone (a room size) join the texts for the scale but cost no second build."""
+    import floortopo.graph.topology as topology
+    from floortopo.ocr import TextBox
+
+    plan = generate_plan("hospital", seed=41)
+    room = plan.map.nodes_of("room")[0]
+    x, y = room["x"], room["y"]
+    box = TextBox(reread, ((x - 20, y - 5), (x + 20, y - 5), (x + 20, y + 5), (x - 20, y + 5)), 0.9)
+
+    class Stub:  # reads nothing on the whole plan, ``box`` when rooms are read again
+        def read(self, rgb):
+            return []
+
+        def read_regions(self, rgb, boxes, **kwargs):
+            return [box]
+
+    calls = []
+    real = topology.build_map
+    monkeypatch.setattr(topology, "build_map", lambda *a, **k: calls.append(1) or real(*a, **k))
+    pipe = Pipeline.from_config(segmenter="classical", ocr="none")
+    pipe.ocr = Stub()
+    result = pipe.run(plan.image)
+    assert len(calls) == builds and box in result.texts
+    named = [n["name"] for n in result.map.nodes_of("room") if n["name"]]
+    assert named == (["Linen"] if reread == "Linen" else [])

@@ -83,6 +83,12 @@ def name_of(boxes) -> tuple[str | None, str | None, tuple | None]:
     return text, number, ((min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2)
 
 
+def naming_texts(texts) -> list:
+    """The texts that can name a room (the only ones :func:`name_of` reads), in order: names, room
+    numbers and the short numbers it attaches to names."""
+    return [t for t in texts if text_role(t.text) in ("name", "number") or SHORT_NUMBER.match(t.text)]
+
+
 def _attach_short_numbers(names: list, short: list) -> list:
     """OCR often reads "Exam 1" as two boxes: a 1-2 digit number of the same text height just right
     of a name line joins that line; one under a name stacks with it (``_main_block`` joins stacked
