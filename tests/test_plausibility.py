@@ -65,7 +65,8 @@ def test_spaces_no_door_reaches_are_named_as_unreachable():
     warnings = map_warnings(built)
     assert [w["code"] for w in warnings] == ["unreachable"]
     fourth = max(built.map.nodes_of("room"), key=lambda n: n["x"])
-    assert warnings[0]["message"].startswith("1 of 4 spaces have no door") and warnings[0]["message"].endswith(fourth["id"])
+    message = warnings[0]["message"]
+    assert message.startswith("1 of 4 spaces have no door") and message.endswith(fourth["id"])
     # two buildings drawn side by side on one sheet: neither is cut off from the other
     building = row_of_rooms([80, 80, 80, 80], doors={0, 1, 2})
     sheet = np.hstack([building, np.zeros((building.shape[0], 60), np.uint8), building])

@@ -68,10 +68,7 @@ def map_warnings(built) -> list[dict]:
     f = map_features(built)
     out = []
     if f["spaces"] <= FEW_SPACES:
-        found = "no room or corridor was found: the plan's walls were not read (or the image is no floor plan)" \
-            if not f["spaces"] else f"only {f['spaces']} space{'s were' if f['spaces'] > 1 else ' was'} found: if " \
-            "the plan has more rooms, its walls were not read"
-        out.append({"code": "few_spaces", "message": f"{found}; try another segmenter (--segmenter)"})
+        out.append({"code": "few_spaces", "message": f"{_too_few(f['spaces'])}; try another segmenter (--segmenter)"})
     elif f["largest"] >= LUMPED_SHARE:
         out.append({"code": "lumped", "message": f"one space holds {f['largest']:.0%} of the floor: walls between "
                                                  "rooms were probably missed, so rooms run together; try another "
@@ -84,3 +81,10 @@ def map_warnings(built) -> list[dict]:
                                                       f"rest of the map, so no route reaches them: "
                                                       f"{', '.join(names)}{more}"})
     return out
+
+
+def _too_few(spaces: int) -> str:
+    if not spaces:
+        return "no room or corridor was found: the plan's walls were not read (or the image is no floor plan)"
+    found = f"only {spaces} space{'s were' if spaces > 1 else ' was'} found"
+    return f"{found}: if the plan has more rooms, its walls were not read"
