@@ -111,7 +111,7 @@ class Pipeline:
         t0 = time.perf_counter()
         more = self._reread_unnamed(drawn, topo.map) if self.config.ocr_reread else []
         merged = merge_texts(texts, more)  # small names the whole-plan pass missed, read again enlarged
-        if len(naming_texts(merged)) > len(naming_texts(texts)):  # the map changes only where a name came
+        if naming_texts(merged[len(texts):]):  # (merge_texts appends) the map changes only where a name came
             topo = build_map(classes, merged, self.config.graph)
         texts = merged  # figures read again count towards the scale all the same
         timings["ocr_reread"] = time.perf_counter() - t0

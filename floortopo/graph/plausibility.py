@@ -53,11 +53,15 @@ def map_features(built) -> dict:
     doors, how much of the plan is enclosed space, and how much of that space its largest space
     holds (a segmenter that misses walls lumps rooms into one)."""
     fmap, labels = built.map, built.rooms
-    areas = np.bincount(labels.ravel())[1:]
     return {"spaces": len(fmap.nodes_of("room")) + len(fmap.nodes_of("corridor")), "joined": joined_spaces(fmap),
             "doors": len(fmap.nodes_of("door")), "openings": len(fmap.nodes_of("opening")),
-            "enclosed": round(float((labels > 0).mean()), 4),
-            "largest": round(float(areas.max() / areas.sum()), 4) if areas.sum() else 0.0}
+            "enclosed": round(float((labels > 0).mean()), 4), "largest": _largest_share(labels)}
+
+
+def _largest_share(labels: np.ndarray) -> float:
+    """The share of the labelled pixels that the largest label holds (0 with none)."""
+    areas = np.bincount(labels.ravel())[1:]
+    return round(float(areas.max() / areas.sum()), 4) if areas.sum() else 0.0
 
 
 def map_warnings(built) -> list[dict]:
@@ -65,19 +69,20 @@ def map_warnings(built) -> list[dict]:
     result: ``few_spaces`` and ``lumped`` where the map has probably collapsed (see the module's
     note), ``unreachable`` where spaces have no door to the rest of the map, alone or with at most
     :data:`CUT_OFF` others (no route reaches them)."""
-    f = map_features(built)
+    sets = _walkable_sets(built.map)  # every room and corridor is in one
+    spaces = sum(map(len, sets))
     out = []
-    if f["spaces"] <= FEW_SPACES:
-        out.append({"code": "few_spaces", "message": f"{_too_few(f['spaces'])}; try another segmenter (--segmenter)"})
-    elif f["largest"] >= LUMPED_SHARE:
-        out.append({"code": "lumped", "message": f"one space holds {f['largest']:.0%} of the floor: walls between "
+    if spaces <= FEW_SPACES:
+        out.append({"code": "few_spaces", "message": f"{_too_few(spaces)}; try another segmenter (--segmenter)"})
+    elif (largest := _largest_share(built.rooms)) >= LUMPED_SHARE:
+        out.append({"code": "lumped", "message": f"one space holds {largest:.0%} of the floor: walls between "
                                                  "rooms were probably missed, so rooms run together; try another "
                                                  "segmenter (--segmenter)"})
-    cut = [s for group in _walkable_sets(built.map)[1:] if len(group) <= CUT_OFF + 1 for s in sorted(group)]
-    if cut and f["spaces"] > FEW_SPACES:
+    cut = [s for group in sets[1:] if len(group) <= CUT_OFF + 1 for s in sorted(group)]
+    if cut and spaces > FEW_SPACES:
         names = [built.map.node(s).get("name") or s for s in cut[:NAMED]]
         more = f" and {len(cut) - NAMED} more" if len(cut) > NAMED else ""
-        out.append({"code": "unreachable", "message": f"{len(cut)} of {f['spaces']} spaces have no door to the "
+        out.append({"code": "unreachable", "message": f"{len(cut)} of {spaces} spaces have no door to the "
                                                       f"rest of the map, so no route reaches them: "
                                                       f"{', '.join(names)}{more}"})
     return out
