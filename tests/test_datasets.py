@@ -158,3 +158,14 @@ def test_cvcfp_rooms_grow_to_their_walls():
     grown = grow_rooms(rooms, free, reach=3)
     assert grown[10, 17] == 1 and grown[10, 22] == 2  # up to the wall on each side
     assert grown[10, 19] == 0 and grown[0, 0] == 0  # not into the wall, not beyond reach
+
+
+def test_r3d_truth_map_leaves_out_openings_that_join_nothing(data_dir):
+    from floortopo.datasets.truth import truth_map_from_labels
+    from floortopo.mapschema import FloorMap
+
+    # train plan 33 has openings that touch one room only (strays), which once became 'stray' nodes
+    fmap = truth_map_from_labels(R3D(data_dir / "r3d", split="train")[33])
+    assert {n["kind"] for n in fmap.nodes} <= {"room", "door", "opening"}
+    assert all(len(d["rooms"]) == 2 for d in fmap.nodes_of("door"))
+    assert FloorMap.from_dict(fmap.to_dict()).nodes == fmap.nodes  # a valid map

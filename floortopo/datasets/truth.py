@@ -37,5 +37,6 @@ def truth_map_from_labels(sample) -> FloorMap:
     outside = (sample.room_types == 0) & (sample.mask == 0)
     no_windows = np.zeros_like(outside)
     for d in find_doors(sample.mask == DOOR, no_windows, rooms, outside):
-        add_door_node(fmap, d, ids.__getitem__, opening_type="window")
+        if d.kind != "stray":  # an opening that touches one room only joins nothing
+            add_door_node(fmap, d, ids.__getitem__, opening_type="window")
     return fmap
