@@ -89,7 +89,7 @@ class Pipeline:
         from .graph.plausibility import map_warnings
         from .graph.semantic import naming_texts
         from .graph.stairs import mark_stairs
-        from .graph.topology import build_map
+        from .graph.topology import build_map, read_spaces
         from .imageio import light_paper, load_image
 
         timings = {}
@@ -106,13 +106,14 @@ class Pipeline:
         t0 = time.perf_counter()
         texts = self.ocr.read(drawn)
         timings["ocr"] = time.perf_counter() - t0
-        topo = build_map(classes, texts, self.config.graph)
+        spaces = read_spaces(classes, self.config.graph)  # no text changes them: each build starts from them
+        topo = build_map(classes, texts, self.config.graph, spaces=spaces)
         timings.update(topo.timings)
         t0 = time.perf_counter()
         more = self._reread_unnamed(drawn, topo.map) if self.config.ocr_reread else []
         merged = merge_texts(texts, more)  # small names the whole-plan pass missed, read again enlarged
         if naming_texts(merged[len(texts):]):  # (merge_texts appends) the map changes only where a name came
-            topo = build_map(classes, merged, self.config.graph)
+            topo = build_map(classes, merged, self.config.graph, spaces=spaces)
         texts = merged  # figures read again count towards the scale all the same
         timings["ocr_reread"] = time.perf_counter() - t0
         mark_stairs(topo.map, drawn)  # treads drawn on the floor: stairs, named or not

@@ -908,3 +908,20 @@ def test_plans_drawn_side_by_side_on_one_sheet_each_get_their_own_footprint():
             sheet[y:y + h, x:x + w] = mask
     spaces = lambda m: len(m.nodes_of("room")) + len(m.nodes_of("corridor"))  # noqa: E731
     assert spaces(build_map(sheet).map) == 4 * spaces(build_map(mask).map)
+
+
+def test_a_map_built_on_spaces_read_once_is_the_map_built_alone_and_leaves_them_as_they_were():
+    from floortopo.graph.topology import read_spaces
+
+    plan = np.kron(two_rooms(), np.ones((3, 3), np.uint8))
+    plan[120:200, 350:470] = WALL
+    plan[124:196, 354:466] = 0  # a box drawn closed in the right-hand room: furniture the map leaves out
+    texts = [box("Office", 120, 150, 210, 180)]
+    alone = build_map(plan, texts).map.to_dict()
+    spaces = read_spaces(plan)
+    labels, doors = spaces.labels.copy(), [(d.rooms, d.kind) for d in spaces.doors]
+    assert len(spaces.regions) == 3 and len(spaces.fixtures) == 1
+    unnamed = build_map(plan, (), spaces=spaces).map
+    assert unnamed.to_dict() != alone and len(unnamed.nodes_of("room")) == 2  # the box is no room
+    assert build_map(plan, texts, spaces=spaces).map.to_dict() == alone  # the name came, the spaces stayed
+    assert (spaces.labels == labels).all() and [(d.rooms, d.kind) for d in spaces.doors] == doors

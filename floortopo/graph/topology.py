@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -101,17 +101,35 @@ class Topology:
     timings: dict = field(default_factory=dict)
 
 
-def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOptions()) -> Topology:
-    """The topological semantic map of a class map (and the OCR texts of the same plan)."""
-    timings = {}
-    clock = time.perf_counter()
+@dataclass
+class Spaces:
+    """What a map takes from its class map alone, before any text: the spaces, the doors between them
+    and the spaces that are furniture drawn closed (:func:`read_spaces`). :func:`build_map` works on a
+    copy, so one plan's spaces serve each build of its map (again after the re-read of small names)."""
 
-    def lap(name):
-        nonlocal clock
+    labels: np.ndarray  # (H, W) int32 space labels
+    regions: list
+    doors: list
+    fixtures: set  # furniture drawn closed (see enclosed_fixtures)
+    islands: set  # spaces in a hole of one other whose doors lead only into it: furniture unless named
+    timings: dict = field(default_factory=dict)
+
+
+class _Laps:
+    """Seconds per stage, each lap from the end of the last."""
+
+    def __init__(self):
+        self.timings, self._clock = {}, time.perf_counter()
+
+    def __call__(self, name: str) -> None:
         now = time.perf_counter()
-        timings[name] = now - clock
-        clock = now
+        self.timings[name] = now - self._clock
+        self._clock = now
 
+
+def read_spaces(classes: np.ndarray, options: GraphOptions = GraphOptions()) -> Spaces:
+    """The spaces of a class map and the doors between them (denoising, room labelling, doors)."""
+    lap = _Laps()
     masks = denoise(classes, close_fraction=options.close_fraction, min_door_fraction=options.min_door_fraction)
     lap("denoise")
     footprint = sheet_footprint(~masks.free, max(1, int(round(options.footprint_gap * masks.thickness))))
@@ -150,13 +168,29 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     fixtures = enclosed_fixtures(labels, regions, doors, outside, reach=masks.thickness + 2)
     found = islands(labels, regions, doors, max_share=options.island_share,
                     max_elongation=options.min_elongation) if options.island_share > 0 else set()
-    if found:  # ...but a space with a name of its own is a room (a kitchen in a hall)
-        fixtures |= found - {label for label, boxes in room_texts(texts, labels).items() if name_of(boxes)[0]}
+    lap("doors")
+    return Spaces(labels, regions, doors, fixtures, found, lap.timings)
+
+
+def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOptions(), *,
+              spaces: Spaces | None = None) -> Topology:
+    """The topological semantic map of a class map (and the OCR texts of the same plan); ``spaces``:
+    its :func:`read_spaces` with the same options, where they are read already (left as they are)."""
+    if spaces is None:  # read here: no one else holds them, so no copy
+        spaces = read_spaces(classes, options)
+        labels, doors = spaces.labels, spaces.doors
+    else:
+        labels = spaces.labels.copy()
+        doors = [replace(d) for d in spaces.doors]  # a corridor's merge renames the rooms a door joins
+    lap = _Laps()
+    regions = list(spaces.regions)
+    fixtures = set(spaces.fixtures)
+    if spaces.islands:  # ...but a space with a name of its own is a room (a kitchen in a hall)
+        fixtures |= spaces.islands - {label for label, boxes in room_texts(texts, labels).items() if name_of(boxes)[0]}
     if fixtures:  # ...and the "doors" of an island are gaps in its outline
         labels[np.isin(labels, list(fixtures))] = 0
         regions = [r for r in regions if r.label not in fixtures]
         doors = [d for d in doors if not fixtures & set(d.rooms)]
-    lap("doors")
     by_room = room_texts(texts, labels)
     named = {r.label: name_of(by_room.get(r.label, [])) for r in regions}
     lap("names")
@@ -194,7 +228,7 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     inter_ids = _intersection_nodes(fmap, graphs)
     _door_nodes(fmap, doors, ids, corridor_labels, graphs, inter_ids)
     lap("edges")
-    return Topology(fmap, labels, timings)
+    return Topology(fmap, labels, {**spaces.timings, **lap.timings})
 
 
 def _drop_margins(masks, labels, regions, footprint, options):
