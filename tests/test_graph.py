@@ -925,3 +925,5 @@ def test_a_map_built_on_spaces_read_once_is_the_map_built_alone_and_leaves_them_
     assert unnamed.to_dict() != alone and len(unnamed.nodes_of("room")) == 2  # the box is no room
     assert build_map(plan, texts, spaces=spaces).map.to_dict() == alone  # the name came, the spaces stayed
     assert (spaces.labels == labels).all() and [(d.rooms, d.kind) for d in spaces.doors] == doors
+    with pytest.raises(InvalidImageError, match="read_spaces of its"):
+        build_map(plan[:100], texts, spaces=spaces)  # another plan's spaces

@@ -1,5 +1,6 @@
 """Graph stages, each a plain function on arrays: denoise → rooms → doors → corridors →
-intersections → edges → names. :func:`floortopo.graph.topology.build_map` composes them."""
+intersections → edges → names. :func:`floortopo.graph.topology.build_map` composes them; the part no
+text changes (:func:`floortopo.graph.topology.read_spaces`) can be read once and shared between builds."""
 
 from .corridors import is_corridor, region_shape
 from .doors import find_doors

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..errors import InvalidImageError
 from ..mapschema import FloorMap
 from .corridors import is_corridor, merge_corridor_pieces, region_shape
 from .doors import DoorRegion, add_door_node, find_doors
@@ -179,6 +180,10 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
     if spaces is None:  # read here: no one else holds them, so no copy
         spaces = read_spaces(classes, options)
         labels, doors = spaces.labels, spaces.doors
+    elif not isinstance(spaces, Spaces) or spaces.labels.shape != np.shape(classes):
+        raise InvalidImageError(f"build_map's spaces must be read_spaces of its (H, W) class map of shape "
+                                f"{np.shape(classes)}; got {type(spaces).__name__} "
+                                f"{getattr(getattr(spaces, 'labels', None), 'shape', '')}")
     else:
         labels = spaces.labels.copy()
         doors = [replace(d) for d in spaces.doors]  # a corridor's merge renames the rooms a door joins
