@@ -98,6 +98,28 @@ def test_a_public_building_keeps_its_halls_and_rooms_apart(data_dir, default_pip
     assert areas.max() < 0.5 * areas.sum()
 
 
+def test_a_university_floor_in_cad_hairlines_keeps_its_offices_apart(data_dir, default_pipeline):
+    """CMU Gates Center, floor 5 (a CAD export in thin grey lines, 849 x 522 px): 32 offices in three rows
+    round a corridor loop, a point placed by hand on each office's printed label. Today 31 come out as a
+    space of their own (one of the east row runs into the corridor through its doorway), and six points
+    round the loop all fall in one corridor. At real_dev.md's eighth look the north row still ran into its
+    corridor (35 rooms; 45 since the tenth)."""
+    south = [(105, 392), (165, 392), (240, 392), (290, 392), (340, 392), (385, 392), (430, 392), (470, 392),
+             (510, 392), (550, 392)]
+    east = [(728, 70), (735, 113), (741, 156), (743, 198), (749, 244), (755, 283), (758, 327), (765, 370),
+            (769, 412), (773, 453)]
+    north = [(60, 210), (105, 195), (150, 185), (200, 170), (255, 158), (310, 140), (355, 125), (415, 110),
+             (470, 95), (520, 80), (570, 65), (620, 55)]
+    loop = [(300, 190), (420, 150), (300, 345), (450, 350), (690, 250), (700, 380)]
+    result = default_pipeline.run(data_dir / "real-dev" / "cmu-gates" / "gates_5_f.png")
+    corridor = {int(result.rooms[y, x]) for x, y in loop}
+    assert len(corridor) == 1 and 0 not in corridor
+    offices = [int(result.rooms[y, x]) for x, y in south + east + north]
+    own = [k for k in offices if k and k not in corridor and offices.count(k) == 1]
+    assert len(own) >= 30, offices
+    assert len(result.map.nodes_of("corridor")) >= 1 and len(result.map.nodes_of("room")) >= 40
+
+
 def test_a_cad_export_in_light_lines_on_transparent_paper_reads_dark_on_white(data_dir):
     """MLSTRUCT-FP's office plans are cyan lines on transparent paper (a palette PNG). Put on white they
     were as light as 70 % grey (at the network's working size of the whole 65 MP sheet, a fifth of a pixel
