@@ -99,7 +99,7 @@ def map_one(job: Job, out: str, config, overlay: bool) -> dict:
         if picture is not None:
             save_png(Path(out) / f"{job.name}_overlay.png", picture)
         row.update(status="mapped", rooms=len(result.map.nodes_of("room")), doors=len(result.map.nodes_of("door")),
-                   warnings=" ".join(w["code"] for w in result.map.meta.get("warnings", [])))
+                   warnings=" ".join(w["code"] for w in result.warnings))
     except Exception as exc:  # noqa: BLE001 -- one bad plan, whatever broke, must not end the batch
         row["error"] = f"{type(exc).__name__}: {exc}"
     row["seconds"] = round(time.perf_counter() - t0, 2)

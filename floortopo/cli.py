@@ -175,7 +175,7 @@ def _map(args) -> int:
         save_png(args.overlay, picture)
     counts = {k: len(result.map.nodes_of(k)) for k in ("room", "corridor", "door", "opening", "intersection")}
     print(f"{args.output}: " + ", ".join(f"{v} {k}s" for k, v in counts.items()))
-    for warning in result.map.meta.get("warnings", []):
+    for warning in result.warnings:
         print(f"floortopo: warning: {warning['message']}", file=sys.stderr)
     if args.timings:
         for stage, seconds in result.timings.items():
@@ -302,11 +302,10 @@ def _export(args) -> int:
 
 def _warn_collapsed(fmap, where: str = "") -> None:
     """The map's collapse warnings on stderr (see graph.plausibility): what is made from it is in doubt."""
-    from .graph.plausibility import COLLAPSE
+    from .graph.plausibility import collapse_warnings
 
-    for warning in fmap.meta.get("warnings", []):
-        if warning["code"] in COLLAPSE:
-            print(f"floortopo: warning: {where}this map may be wrong: {warning['message']}", file=sys.stderr)
+    for warning in collapse_warnings(fmap):
+        print(f"floortopo: warning: {where}this map may be wrong: {warning['message']}", file=sys.stderr)
 
 
 def _view(args) -> int:

@@ -52,9 +52,9 @@ def _collapse_banner(out: np.ndarray, fmap: FloorMap, scale: float) -> None:
     (see :func:`~floortopo.graph.plausibility.map_warnings`): whoever looks at the picture sees it."""
     import cv2
 
-    from .graph.plausibility import COLLAPSE
+    from .graph.plausibility import collapse_warnings
 
-    codes = [w["code"] for w in fmap.meta.get("warnings", []) if w["code"] in COLLAPSE]
+    codes = [w["code"] for w in collapse_warnings(fmap)]
     if not codes:
         return
     text = "MAP MAY BE WRONG: " + ("rooms run together" if "lumped" in codes else "walls not read")

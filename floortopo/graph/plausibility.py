@@ -30,6 +30,12 @@ CUT_OFF = 2
 NAMED = 5
 
 
+def collapse_warnings(fmap) -> list[dict]:
+    """The warnings of a map (its ``meta``) that say the map itself has probably collapsed (:data:`COLLAPSE`):
+    whatever is made from it, a route or an export, is in doubt."""
+    return [w for w in fmap.meta.get("warnings", []) if w["code"] in COLLAPSE]
+
+
 def joined_spaces(fmap) -> int:
     """How many spaces the largest set joined by doors holds: the part of the map one can walk around."""
     return max((len(c) for c in _walkable_sets(fmap)), default=0)
