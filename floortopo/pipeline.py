@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -106,7 +106,13 @@ class Pipeline:
         t0 = time.perf_counter()
         texts = self.ocr.read(drawn)
         timings["ocr"] = time.perf_counter() - t0
-        spaces = read_spaces(classes, self.config.graph)  # no text changes them: each build starts from them
+        # no text changes them: each build starts from them; auto read them already, choosing the map
+        # (their time is then in "segment")
+        spaces = self.segmenter.chosen_spaces(classes, self.config.graph)
+        if spaces is None:
+            spaces = read_spaces(classes, self.config.graph)
+        else:
+            spaces = replace(spaces, timings=dict.fromkeys(spaces.timings, 0.0))
         topo = build_map(classes, texts, self.config.graph, spaces=spaces)
         timings.update(topo.timings)
         t0 = time.perf_counter()

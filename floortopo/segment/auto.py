@@ -40,6 +40,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ConfigError
+from ..graph.topology import GraphOptions, build_map, read_spaces
 from .base import Segmenter
 
 
@@ -53,6 +54,10 @@ CANDIDATES = ("classical", "unet", ("unet", {"map_max_side": 1300}), ("unet", {"
 #: classical reads thin walls the network misses and the network doors classical cannot see, each
 #: mends the other's map
 UNIONS = (("classical", "unet(map_max_side=1300)"),)
+#: the kept map's spaces are held for the pipeline's builds (see AutoSegmenter.chosen_spaces) on plans of
+#: at most this many pixels: a 1 MP plan's map then costs one reading of its spaces fewer (0.1 s of 3.5);
+#: on a 42 MP scan it saved 4 s of 118 but held 0.3 GB more at the peak, which 65 MP sheets (3.9 GB) lack
+HELD_PIXELS = 16_000_000
 
 
 class AutoSegmenter(Segmenter):
@@ -95,6 +100,7 @@ class AutoSegmenter(Segmenter):
         self.unions = unions
         self.union_margin = union_margin
         self._segmenters = None
+        self._chosen = None  # (class map, its spaces) of the map kept last: see chosen_spaces
         self.last_choice = None  # the name of the candidate the last plan's pixels or map came from
 
     def _built(self) -> list:
@@ -143,35 +149,49 @@ class AutoSegmenter(Segmenter):
         return self._choose(rgb)[1]
 
     def _choose(self, rgb: np.ndarray) -> tuple[tuple, np.ndarray]:
-        """(names of the candidate kept, or of a union's two, and its class map for maps)."""
+        """(names of the candidate kept, or of a union's two, and its class map for maps). The kept map's
+        spaces are held for :meth:`chosen_spaces`; only the best map's so far are held at any time
+        (4 bytes a pixel), and none of a plan over :data:`HELD_PIXELS`."""
         from ..graph.plausibility import map_features
-        from ..graph.topology import build_map
 
         built = self._built()
         made = {}  # map_key -> (class map, its features): candidates that make the same map make it once
-        outcomes = []
+        outcomes, held = [], {}  # held: outcome index -> its spaces, the best map's so far only
+        weights = dict(isolated_weight=self.isolated_weight, lumped_weight=self.lumped_weight)
+        hold = rgb.shape[0] * rgb.shape[1] <= HELD_PIXELS
         for i, (_, seg) in enumerate(built):
             key = seg.map_key(rgb)
             key = i if key is None else key
             if key not in made:
                 # ``rgb`` came through this segmenter's own _checked: on light paper and upright already
                 classes = seg._checked(rgb, seg._map_segment, prepared=True)
-                made[key] = classes, map_features(build_map(classes))
+                spaces = read_spaces(classes) if hold else None  # None: build_map reads them, no copy
+                made[key] = classes, map_features(build_map(classes, spaces=spaces))
+                held[i] = spaces
             outcomes.append(made[key])
+            k = kept_candidate([f for _, f in outcomes], **weights, margin=self.margin)
+            held = {j: s for j, s in held.items() if outcomes[j][0] is outcomes[k][0]}
         names = [name for name, _ in built]
         pairs = self._unions(names)
         parts = [(name,) for name in names] + list(pairs)
-        for a, b in pairs:
+        for a, b in pairs:  # a union must beat the candidate kept by union_margin
             classes = union_classes(outcomes[names.index(a)][0], outcomes[names.index(b)][0])
-            outcomes.append((classes, map_features(build_map(classes))))
-        weights = dict(isolated_weight=self.isolated_weight, lumped_weight=self.lumped_weight)
-        features = [f for _, f in outcomes]
-        k = kept_candidate(features[:len(built)], **weights, margin=self.margin)
-        for u in range(len(built), len(outcomes)):  # a union must beat the candidate kept by union_margin
-            if kept_candidate([features[k], features[u]], **weights, margin=self.union_margin):
-                k = u
+            spaces = read_spaces(classes) if hold else None  # None: build_map reads them, no copy
+            outcomes.append((classes, map_features(build_map(classes, spaces=spaces))))
+            if kept_candidate([outcomes[k][1], outcomes[-1][1]], **weights, margin=self.union_margin):
+                k, held = len(outcomes) - 1, {len(outcomes) - 1: spaces}
         self.last_choice = " + ".join(parts[k])
-        return tuple(parts[k]), outcomes[k][0]
+        classes = outcomes[k][0]
+        self._chosen = (classes.copy(), next(iter(held.values()))) if hold and held else None
+        return tuple(parts[k]), classes
+
+    def chosen_spaces(self, classes: np.ndarray, options: GraphOptions):
+        """The spaces of the kept map, read while choosing it (default options), where ``classes`` is
+        that map; handed over once."""
+        chosen, self._chosen = self._chosen, None
+        if chosen is None or options != GraphOptions() or not np.array_equal(chosen[0], classes):
+            return None  # (a plan turned upright comes back turned, its spaces with it: read again)
+        return chosen[1]
 
 
 def union_classes(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -62,6 +62,11 @@ class Segmenter:
         segmenter without one: never)."""
         return False
 
+    def chosen_spaces(self, classes: np.ndarray, options):
+        """The :func:`~floortopo.graph.topology.read_spaces` of ``classes`` under ``options`` where this
+        segmenter read them already while making that class map (auto, choosing among maps), else None."""
+        return None
+
     def map_key(self, rgb: np.ndarray):
         """A hashable that two segmenters share only where they make the same map of ``rgb`` (so one
         map serves both), or None: none shared."""
