@@ -56,7 +56,8 @@ CANDIDATES = ("classical", "unet", ("unet", {"map_max_side": 1300}), ("unet", {"
 UNIONS = (("classical", "unet(map_max_side=1300)"),)
 #: the kept map's spaces are held for the pipeline's builds (see AutoSegmenter.chosen_spaces) on plans of
 #: at most this many pixels: a 1 MP plan's map then costs one reading of its spaces fewer (0.1 s of 3.5);
-#: on a 42 MP scan it saved 4 s of 118 but held 0.3 GB more at the peak, which 65 MP sheets (3.9 GB) lack
+#: on a 42 MP scan it saved 4 s of 118 but raised the peak by 0.3 GB, which a 65 MP sheet (3.9 GB peak)
+#: cannot spare under the 4 GB bound
 HELD_PIXELS = 16_000_000
 
 
