@@ -160,15 +160,20 @@ class AutoSegmenter(Segmenter):
         outcomes, held = [], {}  # held: outcome index -> its spaces, the best map's so far only
         weights = dict(isolated_weight=self.isolated_weight, lumped_weight=self.lumped_weight)
         hold = rgb.shape[0] * rgb.shape[1] <= HELD_PIXELS
+
+        def scored(classes):
+            """Its map's features, and its spaces where they are held."""
+            spaces = read_spaces(classes) if hold else None  # None: build_map reads them, no copy
+            return map_features(build_map(classes, spaces=spaces)), spaces
+
         for i, (_, seg) in enumerate(built):
             key = seg.map_key(rgb)
             key = i if key is None else key
             if key not in made:
                 # ``rgb`` came through this segmenter's own _checked: on light paper and upright already
                 classes = seg._checked(rgb, seg._map_segment, prepared=True)
-                spaces = read_spaces(classes) if hold else None  # None: build_map reads them, no copy
-                made[key] = classes, map_features(build_map(classes, spaces=spaces))
-                held[i] = spaces
+                features, held[i] = scored(classes)
+                made[key] = classes, features
             outcomes.append(made[key])
             k = kept_candidate([f for _, f in outcomes], **weights, margin=self.margin)
             held = {j: s for j, s in held.items() if outcomes[j][0] is outcomes[k][0]}
@@ -177,8 +182,8 @@ class AutoSegmenter(Segmenter):
         parts = [(name,) for name in names] + list(pairs)
         for a, b in pairs:  # a union must beat the candidate kept by union_margin
             classes = union_classes(outcomes[names.index(a)][0], outcomes[names.index(b)][0])
-            spaces = read_spaces(classes) if hold else None  # None: build_map reads them, no copy
-            outcomes.append((classes, map_features(build_map(classes, spaces=spaces))))
+            features, spaces = scored(classes)
+            outcomes.append((classes, features))
             if kept_candidate([outcomes[k][1], outcomes[-1][1]], **weights, margin=self.union_margin):
                 k, held = len(outcomes) - 1, {len(outcomes) - 1: spaces}
         self.last_choice = " + ".join(parts[k])
