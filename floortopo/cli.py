@@ -80,7 +80,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", action="store_true", help="continue from the checkpoint in --out")
     p.add_argument("--max-minutes", type=float, help="stop (after a checkpoint) once this much time has passed")
     p.add_argument("--precision", choices=["fp32", "bf16"],
-                   help="override the recipe's (cpu: bf16 autocast, paper: fp32)")
+                   help="override the recipe's (cpu: bf16 autocast, fp32 on a CPU without AVX-512; paper: fp32)")
     p.add_argument("--lr", type=float, help="override the recipe's peak learning rate")
     p.add_argument("--restart", action="store_true",
                    help="with --resume: start a new cosine cycle at the checkpoint's step, ending at --steps")

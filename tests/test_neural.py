@@ -157,6 +157,24 @@ def test_warm_restart_starts_a_new_cosine_cycle_that_a_later_resume_keeps(tmp_pa
         train(steps=8, restart=True, **args)
 
 
+@pytest.mark.parametrize("capability, asked, trained", [("AVX2", None, "fp32"), ("AVX2", "bf16", "bf16"),
+                                                       ("AVX512", None, "bf16")])
+def test_the_cpu_recipe_trains_in_bf16_only_where_the_cpu_has_avx512(tmp_path, monkeypatch, capability, asked,
+                                                                     trained):
+    """bf16 autocast is ten times slower than fp32 on an AVX2 CPU: a recipe's bf16 falls back to fp32
+    there and says so, unless asked for; the weights record what was used."""
+    import torch
+
+    from floortopo.segment.neural.train import train
+
+    monkeypatch.setattr(torch.backends.cpu, "get_cpu_capability", lambda: capability)
+    said = []
+    train(model_name="unet", data="synth:hospital:2", out=tmp_path, recipe="cpu", steps=1, precision=asked,
+          model_args=dict(base=4, depth=2), progress=False, log=said.append)
+    assert wio.read_config(tmp_path)["recipe_args"]["precision"] == trained
+    assert any("training in fp32" in m for m in said) == (asked is None and trained == "fp32")
+
+
 def test_segment_many_equals_one_by_one(tmp_path):
     wio.save(create_model("cefrn", base=4, depth=3).eval(), tmp_path, name="cefrn")
     seg = create_segmenter("cefrn", weights=str(tmp_path), runtime="torch", tile=48, overlap=16)

@@ -4,8 +4,8 @@ Recipes (``RECIPES``):
 - ``paper``: inputs resized to 512x512, batch 1, Adam lr 1e-4 fixed, 40k iterations, recall loss.
 - ``cpu``: random 256-px crops at native scale, each axis rescaled 0.7-1.5x (three in ten crops hold a
   door, the rare class), batch 4, Adam lr 1e-3 with cosine decay to 1e-5, recall loss + cross-entropy,
-  bfloat16 autocast and channels-last (about 3x faster than float32 on a CPU with AMX / AVX-512 BF16) —
-  what 2 CPU cores can do in a session. ``--resize512-share`` cuts that share of the crops from whole
+  bfloat16 autocast and channels-last (about 3x faster than float32 on a CPU with AMX / AVX-512 BF16;
+  float32 on a CPU without AVX-512, where bf16 is ten times slower) — what 2 CPU cores can do in a session. ``--resize512-share`` cuts that share of the crops from whole
   plans resized to 512x512 instead, the scale the paper's test protocol sees.
 Validation uses the last tenth of the **train** split (never the test split); so does
 ``calibrate_bias``, which sets the per-class decision biases the segmenter applies.
@@ -237,6 +237,7 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
 
     ``max_minutes`` stops early (after a checkpoint) so a run fits a lease; ``--resume`` goes on.
     ``precision`` ("fp32" / "bf16") overrides the recipe's; weights are kept in float32 either way.
+    Left unset, a recipe's bf16 trains in fp32 on a CPU without AVX-512 (:func:`fast_bf16`).
     ``lr`` overrides the recipe's peak learning rate. ``restart`` (with ``resume``) begins a new cosine
     cycle at the resumed step (a warm restart, SGDR-style) that ends at ``steps``; without it a resumed
     run goes on along the cycle it was on (``state.json`` keeps the cycle's start and peak).
@@ -256,6 +257,10 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
         if precision not in ("fp32", "bf16"):
             raise ConfigError(f"precision must be fp32 or bf16, got {precision!r}")
         rec = replace(rec, precision=precision)
+    elif rec.precision == "bf16" and device == "cpu" and not fast_bf16():
+        rec = replace(rec, precision="fp32")
+        log(f"training in fp32: bf16 on this CPU ({torch.backends.cpu.get_cpu_capability()}, no AVX-512) "
+            "is about ten times slower")
     if loss is not None:
         from .losses import LOSSES
 
@@ -346,6 +351,14 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
                 break
     plot_log(log_path, out / "log.png")
     return out
+
+
+def fast_bf16() -> bool:
+    """Whether this CPU autocasts to bfloat16 faster than it trains in float32: oneDNN has bf16 kernels
+    for AVX-512 only; on an AVX2 CPU a unet step took 10.9 s in bf16 against 1.1 s in fp32."""
+    import torch
+
+    return torch.backends.cpu.get_cpu_capability().startswith("AVX512")
 
 
 def prepare_model(model, device: str, rec: Recipe):
