@@ -824,9 +824,9 @@ def test_build_map_on_truth_masks_of_every_wall_family(family):
     assert total.rooms.fp <= 0.05 * total.rooms.truth, total.as_dict()
 
 
-@pytest.mark.parametrize("wall, exterior", [(10, 5), (4, 12), (1, 6), (16, 6)])
+@pytest.mark.parametrize("wall, exterior", [(10, 5), (4, 12), (5, 26), (1, 6), (16, 6)])
 def test_build_map_keeps_every_room_when_the_outer_wall_has_its_own_thickness(wall, exterior):
-    """Outer walls half or twice the inner ones, hairline partitions inside a thick shell: no
+    """Outer walls half, twice or five times the inner ones, hairline partitions inside a thick shell: no
     plan-level collapse (a collapse to a few rooms was seen on another generator's plans)."""
     from dataclasses import replace
 
