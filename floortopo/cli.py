@@ -82,6 +82,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--precision", choices=["fp32", "bf16"],
                    help="override the recipe's (cpu: bf16 autocast, fp32 on a CPU without AVX-512; paper: fp32)")
     p.add_argument("--lr", type=float, help="override the recipe's peak learning rate")
+    p.add_argument("--init-from", metavar="FOLDER",
+                   help="warm start from these weights (e.g. floortopo/weights/unet): a fresh Adam state and a "
+                        "new cosine cycle from their step to --steps")
     p.add_argument("--restart", action="store_true",
                    help="with --resume: start a new cosine cycle at the checkpoint's step, ending at --steps")
     p.add_argument("--resize512-share", type=float,
@@ -235,7 +238,8 @@ def _train(args) -> int:
     out = train(model_name=args.model, data=args.data, out=args.out, recipe=args.recipe, steps=args.steps,
                 val_every=args.val_every, seed=args.seed, resume=args.resume, threads=args.threads,
                 max_minutes=args.max_minutes, precision=args.precision, lr=args.lr, restart=args.restart,
-                resize512_share=args.resize512_share, rotate_share=args.rotate_share, loss=args.loss)
+                resize512_share=args.resize512_share, rotate_share=args.rotate_share, loss=args.loss,
+                init_from=args.init_from)
     print(f"checkpoint in {out}")
     return 0
 

@@ -175,6 +175,29 @@ def test_the_cpu_recipe_trains_in_bf16_only_where_the_cpu_has_avx512(tmp_path, m
     assert any("training in fp32" in m for m in said) == (asked is None and trained == "fp32")
 
 
+def test_a_warm_start_takes_other_weights_and_goes_on_from_their_step(tmp_path):
+    """init_from: the weights of another folder (as the shipped ones), a new cosine cycle from their
+    step, their log carried on; a folder of another model or beside resume is refused up front."""
+    from floortopo.segment.neural.train import train
+
+    args = dict(model_name="unet", data="synth:hospital:2", recipe="cpu", val_every=1,
+                model_args=dict(base=4, depth=2), progress=False, log=lambda *_: None)
+    first = train(steps=2, out=tmp_path / "first", **args)
+    warm = train(steps=5, out=tmp_path / "warm", init_from=first, lr=4e-4, **args)
+    rows = [r.split(",") for r in (warm / "log.csv").read_text().strip().splitlines()[1:]]
+    assert [r[0] for r in rows] == ["1", "2", "3", "4", "5"]
+    assert float(rows[2][2]) == pytest.approx(4e-4)  # the new cycle's peak at step 3
+    assert wio.read_config(warm)["step"] == 5
+    start, _ = wio.load(first)
+    model, _ = wio.load(warm)
+    assert any(not np.allclose(a.detach(), b.detach()) for a, b in zip(start.parameters(), model.parameters()))
+    with pytest.raises(ConfigError, match="holds 'unet'"):
+        train(steps=5, out=tmp_path / "x", init_from=first, **{**args, "model_name": "cefrn"})
+    with pytest.raises(ConfigError, match="pass one of them"):
+        train(steps=5, out=tmp_path / "x", init_from=first, resume=True, **args)
+    assert not (tmp_path / "x").exists()
+
+
 def test_segment_many_equals_one_by_one(tmp_path):
     wio.save(create_model("cefrn", base=4, depth=3).eval(), tmp_path, name="cefrn")
     seg = create_segmenter("cefrn", weights=str(tmp_path), runtime="torch", tile=48, overlap=16)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import csv
 import json
+import shutil
 import time
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
@@ -231,7 +232,7 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
           model_args: dict | None = None, progress: bool = True, device: str = "cpu",
           max_minutes: float | None = None, precision: str | None = None, lr: float | None = None,
           restart: bool = False, resize512_share: float | None = None, rotate_share: float | None = None,
-          loss: str | None = None, log=print) -> Path:
+          loss: str | None = None, init_from=None, log=print) -> Path:
     """Train ``model_name`` and write checkpoints under ``out`` (``model.safetensors`` +
     ``config.json`` + ``optimizer.pt`` + ``state.json``), a CSV log and a plot. Returns ``out``.
 
@@ -244,7 +245,9 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
     ``resize512_share`` overrides the share of crops cut from whole plans resized to 512x512 (the
     paper's test protocol) instead of native-scale ones; ``rotate_share`` the share turned by a random
     angle (-45 to 45 degrees, on top of the quarter turns and flips every crop gets); ``loss`` the
-    recipe's loss (a key of :data:`~floortopo.segment.neural.losses.LOSSES`)."""
+    recipe's loss (a key of :data:`~floortopo.segment.neural.losses.LOSSES`). ``init_from`` (a weights
+    folder, the shipped ones among them) is a warm start: its weights, a fresh Adam state and a new
+    cosine cycle from its step to ``steps``, its ``log.csv`` carried on in ``out``."""
     import torch
 
     from . import create_model
@@ -269,6 +272,8 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
         rec = replace(rec, loss=loss)
     if restart and not resume:
         raise ConfigError("restart begins a new cycle from a checkpoint: pass resume (--resume) too")
+    if init_from is not None and resume:
+        raise ConfigError("init_from starts from other weights, resume goes on with out's: pass one of them")
     if lr is not None:
         if not lr > 0:
             raise ConfigError(f"lr must be > 0, got {lr!r}")
@@ -283,12 +288,19 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     out = Path(out)
+    warm = _warm_start(init_from, model_name) if init_from is not None else None  # before the data: fail early
     out.mkdir(parents=True, exist_ok=True)
     data_set = load_training_data(data, seed=seed)
     images, masks, rooms = data_set.images, data_set.masks, data_set.rooms
-    model = prepare_model(create_model(model_name, **(model_args or {})), device, rec)
+    model = prepare_model(warm[0] if warm else create_model(model_name, **(model_args or {})), device, rec)
     opt = torch.optim.Adam(model.parameters(), lr=rec.lr)
     start = cycle_start = 0
+    if warm:
+        start = cycle_start = warm[1]
+        rng = np.random.default_rng(seed + start)
+        if (Path(init_from) / "log.csv").is_file() and Path(init_from).resolve() != out.resolve():
+            shutil.copy(Path(init_from) / "log.csv", out / "log.csv")
+        log(f"warm start from {init_from} at step {start}, new cosine cycle to step {rec.steps}")
     if resume and (out / "state.json").is_file():
         model, _ = wio.load(out)
         model = prepare_model(model, device, rec)
@@ -310,7 +322,7 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
         t = min(1.0, (step - cycle_start) / (rec.steps - cycle_start))
         return float(rec.final_lr + 0.5 * (rec.lr - rec.final_lr) * (1 + np.cos(np.pi * t)))
     log_path = out / "log.csv"
-    new_log = not (resume and log_path.is_file())
+    new_log = not ((resume or warm) and log_path.is_file())
     with open(log_path, "w" if new_log else "a", newline="") as fh:
         writer = csv.writer(fh)
         if new_log:
@@ -351,6 +363,16 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
                 break
     plot_log(log_path, out / "log.png")
     return out
+
+
+def _warm_start(folder, model_name: str) -> tuple:
+    """(model, step) of the weights in ``folder``, which must hold ``model_name``."""
+    from . import weights as wio
+
+    model, config = wio.load(folder)
+    if config["model"] != model_name:
+        raise ConfigError(f"init_from must hold {model_name!r} weights; {folder} holds {config['model']!r}")
+    return model, int(config.get("step", 0))
 
 
 def fast_bf16() -> bool:
