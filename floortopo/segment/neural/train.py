@@ -5,8 +5,9 @@ Recipes (``RECIPES``):
 - ``cpu``: random 256-px crops at native scale, each axis rescaled 0.7-1.5x (three in ten crops hold a
   door, the rare class), batch 4, Adam lr 1e-3 with cosine decay to 1e-5, recall loss + cross-entropy,
   bfloat16 autocast and channels-last (about 3x faster than float32 on a CPU with AMX / AVX-512 BF16;
-  float32 on a CPU without AVX-512, where bf16 is ten times slower) — what 2 CPU cores can do in a session. ``--resize512-share`` cuts that share of the crops from whole
-  plans resized to 512x512 instead, the scale the paper's test protocol sees.
+  float32 on a CPU without AVX-512, where bf16 is ten times slower) — what 2 CPU cores can do in a
+  session. ``--resize512-share`` cuts that share of the crops from whole plans resized to 512x512
+  instead, the scale the paper's test protocol sees.
 Validation uses the last tenth of the **train** split (never the test split); so does
 ``calibrate_bias``, which sets the per-class decision biases the segmenter applies.
 """
