@@ -48,6 +48,28 @@ def test_label_rooms_drops_outside_and_specks():
         assert r.area > 80 * 80
 
 
+def test_a_margin_round_the_building_is_outside_however_many_figures_it_holds():
+    """The strip between a building and the frame lines above and below it, open to the outside
+    of the footprint at both ends (CVC-FP's plan 3, whose dimension chains fence it): its dimension
+    figures are holes, whose outlines once made it look enclosed (a fifth of its whole outline on
+    the footprint's edge, half of its outer one). A room full of furniture, closed by its walls,
+    stays a room."""
+    free = np.ones((300, 300), bool)
+    footprint = np.zeros_like(free)
+    footprint[20:280, 20:280] = True
+    free[20:24, 20:280] = free[276:280, 20:280] = False  # the frame lines
+    free[100:200, 100:104] = free[100:200, 196:200] = free[100:104, 100:200] = free[196:200, 100:200] = False
+    for y in range(30, 270, 12):
+        for x in (40, 52, 64, 236, 248):  # figures in the margin
+            free[y:y + 3, x:x + 3] = False
+    for y in range(110, 190, 12):
+        for x in range(110, 190, 12):  # furniture in the room
+            free[y:y + 3, x:x + 3] = False
+    labels, regions = label_rooms(free, min_area=100, footprint=footprint)
+    assert labels[60, 150] == 0 and labels[150, 30] == 0
+    assert labels[150, 106] != 0 and len(regions) == 1
+
+
 def test_denoise_measures_thickness_and_seals_cracks():
     m = two_rooms()
     m[30, 98:102] = 0  # a one-pixel crack through the middle wall

@@ -143,8 +143,8 @@ def label_rooms(free: np.ndarray, *, min_area: float = 100.0, relative_min_area:
     :func:`doorless_small_rooms`).
 
     With a ``footprint`` (see :func:`building_footprint`), free space outside it is the outside, and
-    regions with more than ``max_open`` of their outline on the footprint's edge (a notch of the
-    building closed over, not a room) are dropped.
+    regions with more than ``max_open`` of their outer outline on the footprint's edge (a notch of
+    the building closed over, or a margin round it, not a room) are dropped.
 
     Returns ``(labels, regions)``: (H, W) int32 labels 1..n (0 = wall, door, outside or speck) and a
     list of :class:`Region`. Uses ``cv2.connectedComponentsWithStats`` (4-connectivity, as the paper:
@@ -161,7 +161,7 @@ def label_rooms(free: np.ndarray, *, min_area: float = 100.0, relative_min_area:
     candidate = ~border_labels(labels, n)
     candidate[0] = False
     if footprint is not None:
-        candidate &= _open_fraction(labels, n, footprint) <= max_open
+        candidate &= _open_fraction(labels, stats, footprint, candidate & (areas >= provisional * min_area)) <= max_open
     floor = np.full(n, float(min_area))
     if relative_min_area and (candidate & (areas >= min_area)).any():
         floor = np.maximum(floor, relative_min_area * float(np.median(areas[candidate & (areas >= min_area)])))
@@ -370,12 +370,22 @@ def thinly_closed(labels: np.ndarray, regions: list, heavy: np.ndarray, light: n
     return {r.label for r in regions if open_[r.label] and share[r.label] < min_share}
 
 
-def _open_fraction(labels: np.ndarray, n: int, footprint: np.ndarray) -> np.ndarray:
-    """Per label: the share of its outline pixels that touch the outside of the footprint."""
-    edge = _outline(labels)
-    total = np.bincount(labels[edge], minlength=n).astype(float)
-    opened = _outline_touching(labels, edge, n, ~footprint)
-    return np.divide(opened, total, out=np.zeros(n), where=total > 0)
+def _open_fraction(labels: np.ndarray, stats: np.ndarray, footprint: np.ndarray, which: np.ndarray) -> np.ndarray:
+    """Per label (of the labels ``which``; 0 for the rest): the share of its outer outline that
+    touches the outside of the footprint. Holes are left out: the text, furniture and dimension
+    figures in a space, or the building a margin runs round, are not where it meets the outside,
+    and their outlines made a margin fenced by dimension lines look enclosed."""
+    import cv2
+
+    outside = cv2.dilate((~footprint).astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
+    share = np.zeros(len(stats))
+    for k in np.flatnonzero(which):
+        x, y, w, h = (int(v) for v in stats[k][:4])
+        contours, _ = cv2.findContours((labels[y:y + h, x:x + w] == k).astype(np.uint8), cv2.RETR_EXTERNAL,
+                                       cv2.CHAIN_APPROX_NONE)
+        points = np.concatenate(contours)[:, 0]
+        share[k] = outside[y + points[:, 1], x + points[:, 0]].mean()
+    return share
 
 
 def _outline(labels: np.ndarray) -> np.ndarray:
