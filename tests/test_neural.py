@@ -191,6 +191,11 @@ def test_a_warm_start_takes_other_weights_and_goes_on_from_their_step(tmp_path):
     start, _ = wio.load(first)
     model, _ = wio.load(warm)
     assert any(not np.allclose(a.detach(), b.detach()) for a, b in zip(start.parameters(), model.parameters()))
+    (first / "log.csv").unlink()  # weights with no log: out's log starts afresh, whatever out held
+    (tmp_path / "again").mkdir()
+    (tmp_path / "again" / "log.csv").write_text("step,loss\n9,0.5\n")  # another run's
+    again = train(steps=4, out=tmp_path / "again", init_from=first, **args)
+    assert [r.split(",")[0] for r in (again / "log.csv").read_text().strip().splitlines()[1:]] == ["3", "4"]
     with pytest.raises(ConfigError, match="holds 'unet'"):
         train(steps=5, out=tmp_path / "x", init_from=first, **{**args, "model_name": "cefrn"})
     with pytest.raises(ConfigError, match="pass one of them"):

@@ -296,10 +296,12 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
     model = prepare_model(warm[0] if warm else create_model(model_name, **(model_args or {})), device, rec)
     opt = torch.optim.Adam(model.parameters(), lr=rec.lr)
     start = cycle_start = 0
+    carried = False  # the warm start's log.csv, carried on in out
     if warm:
         start = cycle_start = warm[1]
         rng = np.random.default_rng(seed + start)
-        if (Path(init_from) / "log.csv").is_file() and Path(init_from).resolve() != out.resolve():
+        carried = (Path(init_from) / "log.csv").is_file()
+        if carried and Path(init_from).resolve() != out.resolve():
             shutil.copy(Path(init_from) / "log.csv", out / "log.csv")
         log(f"warm start from {init_from} at step {start}, new cosine cycle to step {rec.steps}")
     if resume and (out / "state.json").is_file():
@@ -323,7 +325,7 @@ def train(*, model_name: str, data: str, out, recipe: str = "cpu", steps: int | 
         t = min(1.0, (step - cycle_start) / (rec.steps - cycle_start))
         return float(rec.final_lr + 0.5 * (rec.lr - rec.final_lr) * (1 + np.cos(np.pi * t)))
     log_path = out / "log.csv"
-    new_log = not ((resume or warm) and log_path.is_file())
+    new_log = not ((resume or carried) and log_path.is_file())  # never another run's log left in out
     with open(log_path, "w" if new_log else "a", newline="") as fh:
         writer = csv.writer(fh)
         if new_log:
