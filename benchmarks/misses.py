@@ -32,7 +32,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-from floortopo.evaluate import corridors_as_rooms, match_nodes  # noqa: E402
+from floortopo.evaluate import corridors_as_rooms, match_nodes, region_overlaps  # noqa: E402
 from floortopo.pipeline import Pipeline  # noqa: E402
 from map_warnings import _sections  # noqa: E402
 
@@ -60,11 +60,8 @@ def room_kinds(pred: np.ndarray, truth: np.ndarray, min_area: int = 50) -> colle
     """How each truth room of ``truth`` fares in the map's region labels ``pred``."""
     p_area = np.bincount(pred.ravel())
     t_area = np.bincount(truth.ravel())
-    both = (pred > 0) & (truth > 0)
-    span = int(truth.max()) + 1
-    keys, inter = np.unique(pred[both].astype(np.int64) * span + truth[both], return_counts=True)
     best = {}  # truth room -> (overlap, space) of the space that covers most of it
-    for p, t, n in zip(keys // span, keys % span, inter):
+    for p, t, n in zip(*region_overlaps(pred, truth)):
         if n > best.get(t, (0, 0))[0]:
             best[t] = (int(n), int(p))
     kinds = collections.Counter()

@@ -212,6 +212,15 @@ class RegionScore:
         return self.matched / self.predicted if self.predicted else None
 
 
+def region_overlaps(pred: np.ndarray, truth: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(predicted label, truth label, pixels shared) for every pair of labelled regions (label > 0)
+    of two label images of one shape that overlap."""
+    both = (pred > 0) & (truth > 0)
+    span = int(truth.max()) + 1
+    keys, inter = np.unique(pred[both].astype(np.int64) * span + truth[both], return_counts=True)
+    return keys // span, keys % span, inter
+
+
 def score_regions(pred: np.ndarray, truth: np.ndarray, *, min_iou: float = 0.5, min_area: int = 50) -> RegionScore:
     """Match the labelled regions of ``pred`` (a map's room labels, 0 none) against the truth room
     labels ``truth`` (same shape) by IoU; regions under ``min_area`` px do not count on either side.
@@ -229,11 +238,8 @@ def score_regions(pred: np.ndarray, truth: np.ndarray, *, min_iou: float = 0.5, 
     p_ok = np.flatnonzero(p_area >= min_area)
     t_ok = np.flatnonzero(t_area >= min_area)
     p_ok, t_ok = p_ok[p_ok > 0], t_ok[t_ok > 0]
-    both = (pred > 0) & (truth > 0)
-    span = int(truth.max()) + 1
-    keys, inter = np.unique(pred[both].astype(np.int64) * span + truth[both], return_counts=True)
     matched = 0
-    for p, t, n in zip(keys // span, keys % span, inter):
+    for p, t, n in zip(*region_overlaps(pred, truth)):
         if p_area[p] >= min_area and t_area[t] >= min_area and n / (p_area[p] + t_area[t] - n) >= min_iou:
             matched += 1
     return RegionScore(len(t_ok), len(p_ok), matched)
