@@ -13,6 +13,8 @@ A map's door that matches no truth door (Table III's matching) lies
 - ``outside``: one of its spaces lies mostly outside the truth rooms,
 - ``between rooms``: its spaces lie in two truth rooms with no truth door near it,
 - ``one space``: it joins a single space (to the outside).
+Truth doors found: the truth doors a map's door matches. CVC-FP sets get a row per drawing-style
+family as well (``style_family``), since one family can hold most of a set's misses.
 Sets: tuning sets of ``auto_candidates.py`` (``r3d-train``: R3D train's last 18 and first 40 plans;
 ``cvc-train``: its first ``--first`` training-family plans); ``r3d`` (R3D test) and ``cvc-val``
 are held out: run them to measure, not to choose rules by. Writes benchmarks/results/misses.md
@@ -32,6 +34,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
+from floortopo.datasets.cvcfp import CVCFP, style_family  # noqa: E402
 from floortopo.evaluate import corridors_as_rooms, match_nodes, region_overlaps  # noqa: E402
 from floortopo.pipeline import Pipeline  # noqa: E402
 from map_warnings import _sections  # noqa: E402
@@ -42,18 +45,24 @@ HELD_OUT = ("r3d", "cvc-val")
 
 
 def plans(name: str, first: int):
-    """(truth map, truth room labels, image) of one set's plans."""
+    """(truth map, truth room labels, image, drawing-style family) of one set's plans; the family is
+    CVC-FP's (``style_family``), "" for the other sets."""
     import topology
     from auto_candidates import plans as tuning_plans
 
+    if name.startswith("cvc-"):
+        cvc = CVCFP(topology.DATA / "cvc-fp", split=name.removeprefix("cvc-"))
+        if name == "cvc-train":  # as auto_candidates.plans: no image0* scans (minutes each), the first N
+            cvc.ids = [i for i in cvc.ids if not i.startswith("image")][:first]
+        for plan_id, sample in zip(cvc.ids, cvc):
+            yield sample.map, sample.rooms, sample.image, style_family(plan_id)
+        return
     if name in HELD_OUT:
         for image, truth, _, labels in topology.plans(name, 0, topology.DATA):
-            yield truth, labels, image
+            yield truth, labels, image, ""
         return
-    for k, plan in enumerate(tuning_plans(name)):
-        if name == "cvc-train" and k >= first:
-            return
-        yield plan
+    for plan in tuning_plans(name):
+        yield (*plan, "")
 
 
 def room_kinds(pred: np.ndarray, truth: np.ndarray, min_area: int = 50) -> collections.Counter:
@@ -107,27 +116,46 @@ def door_kinds(pred, truth_map, truth: np.ndarray) -> collections.Counter:
     return kinds
 
 
-def run(name: str, first: int, segmenter: str) -> tuple[collections.Counter, collections.Counter, int]:
+def run(name: str, first: int, segmenter: str) -> dict:
+    """{family: (room kinds, door kinds, plans, truth doors)} of one set ("" holds the whole set)."""
     pipe = Pipeline.from_config(segmenter=segmenter, ocr="none")
-    rooms, doors, count = collections.Counter(), collections.Counter(), 0
-    for truth_map, labels, image in plans(name, first):
+    tallies = collections.defaultdict(lambda: [collections.Counter(), collections.Counter(), 0, 0])
+    for truth_map, labels, image, family in plans(name, first):
         result = pipe.run(image)
-        rooms += room_kinds(result.rooms, labels)
-        doors += door_kinds(corridors_as_rooms(result.map), truth_map, labels)
-        count += 1
-    return rooms, doors, count
+        rooms = room_kinds(result.rooms, labels)
+        doors = door_kinds(corridors_as_rooms(result.map), truth_map, labels)
+        for key in {"", family}:
+            tally = tallies[key]
+            tally[0] += rooms
+            tally[1] += doors
+            tally[2] += 1
+            tally[3] += len(truth_map.nodes_of("door"))
+    return dict(tallies)
 
 
-def section(name: str, segmenter: str, first: int, rooms, doors, count: int) -> str:
+def section(name: str, segmenter: str, first: int, tallies: dict) -> str:
     role = "held out" if name in HELD_OUT else "tuning set"
+    rooms, doors, count, truth_doors = tallies[""]
     n_rooms, n_doors = sum(rooms.values()), sum(doors.values())
     lines = [f"## {name} ({role}), {segmenter}", "",
              f"`python benchmarks/misses.py --sets {name} --segmenter {segmenter}"
              + (f" --first {first}" if name == "cvc-train" else "") + f"`: {count} plans.", "",
              "| truth rooms | " + " | ".join(ROOM_KINDS) + " |", "|---" * (len(ROOM_KINDS) + 1) + "|",
              f"| {n_rooms} | " + " | ".join(_cell(rooms[k], n_rooms) for k in ROOM_KINDS) + " |", "",
-             "| map doors | " + " | ".join(DOOR_KINDS) + " |", "|---" * (len(DOOR_KINDS) + 1) + "|",
-             f"| {n_doors} | " + " | ".join(_cell(doors[k], n_doors) for k in DOOR_KINDS) + " |"]
+             "| map doors | " + " | ".join(DOOR_KINDS) + " | truth doors found |", "|---" * (len(DOOR_KINDS) + 2) + "|",
+             f"| {n_doors} | " + " | ".join(_cell(doors[k], n_doors) for k in DOOR_KINDS)
+             + f" | {_cell(doors['true'], truth_doors)} of {truth_doors} |"]
+    families = sorted(k for k in tallies if k)
+    if families:
+        lines += ["", "By drawing-style family:", "",
+                  "| family | plans | truth rooms | found | merged | split | missing | truth doors | found | false doors |",
+                  "|---" * 10 + "|"]
+        for family in families:
+            rooms, doors, count, truth_doors = tallies[family]
+            n = sum(rooms.values())
+            lines.append(f"| {family} | {count} | {n} | " + " | ".join(_cell(rooms[k], n) for k in ROOM_KINDS)
+                         + f" | {truth_doors} | {_cell(doors['true'], truth_doors)} | "
+                         f"{sum(doors.values()) - doors['true']} |")
     return "\n".join(lines) + "\n"
 
 
@@ -138,14 +166,13 @@ def _cell(n: int, total: int) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--sets", default="r3d-train,cvc-train")
-    ap.add_argument("--first", type=int, default=12, help="cvc-train: its first N plans")
+    ap.add_argument("--first", type=int, default=12, help="cvc-train: its first N plans (61 is all but image0*)")
     ap.add_argument("--segmenter", default="auto")
     args = ap.parse_args()
     out = HERE / "results" / "misses.md"
     sections = _sections(out.read_text()) if out.is_file() else {}
     for name in args.sets.split(","):
-        rooms, doors, count = run(name, args.first, args.segmenter)
-        text = section(name, args.segmenter, args.first, rooms, doors, count)
+        text = section(name, args.segmenter, args.first, run(name, args.first, args.segmenter))
         sections[text.split("\n", 1)[0]] = text
         print(text, flush=True)
         out.write_text(INTRO + "\n" + "\n".join(sections.values()))
