@@ -58,10 +58,16 @@ def plans(which: str):
                 return
             yield truth, None, image
         return
-    cvc = CVCFP(DATA / "cvc-fp", split=which.removeprefix("cvc-"))
-    cvc.ids = [i for i in cvc.ids if not i.startswith("image")]  # the 42 MP scans take minutes each
-    for s in cvc:
+    for s in cvc_set(which):
         yield s.map, s.rooms, s.image
+
+
+def cvc_set(which: str) -> CVCFP:
+    """The CVC-FP plans of ``cvc-train`` or ``cvc-val`` as tuned and measured here: no image0* scans
+    (the 42 MP scans take minutes each)."""
+    cvc = CVCFP(DATA / "cvc-fp", split=which.removeprefix("cvc-"))
+    cvc.ids = [i for i in cvc.ids if not i.startswith("image")]
+    return cvc
 
 
 def main() -> None:

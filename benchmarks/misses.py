@@ -34,7 +34,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-from floortopo.datasets.cvcfp import CVCFP, style_family  # noqa: E402
+from floortopo.datasets.cvcfp import style_family  # noqa: E402
 from floortopo.evaluate import corridors_as_rooms, match_nodes, region_overlaps  # noqa: E402
 from floortopo.pipeline import Pipeline  # noqa: E402
 from map_warnings import _sections  # noqa: E402
@@ -48,12 +48,13 @@ def plans(name: str, first: int):
     """(truth map, truth room labels, image, drawing-style family) of one set's plans; the family is
     CVC-FP's (``style_family``), "" for the other sets."""
     import topology
+    from auto_candidates import cvc_set
     from auto_candidates import plans as tuning_plans
 
     if name.startswith("cvc-"):
-        cvc = CVCFP(topology.DATA / "cvc-fp", split=name.removeprefix("cvc-"))
-        if name == "cvc-train":  # as auto_candidates.plans: no image0* scans (minutes each), the first N
-            cvc.ids = [i for i in cvc.ids if not i.startswith("image")][:first]
+        cvc = cvc_set(name)
+        if name == "cvc-train":
+            cvc.ids = cvc.ids[:first]
         for plan_id, sample in zip(cvc.ids, cvc):
             yield sample.map, sample.rooms, sample.image, style_family(plan_id)
         return
