@@ -641,6 +641,40 @@ def test_a_number_read_apart_joins_the_name_beside_or_under_it():
     assert far[0] == "Exam"
 
 
+def turned_box(text, cx, cy, length, height, degrees):
+    """A text box of ``length`` x ``height`` px centred at (cx, cy), its reading direction turned
+    ``degrees`` anticlockwise on the page (90: upright, read from the bottom up)."""
+    a = np.radians(degrees)
+    u, n = np.array([np.cos(a), -np.sin(a)]), np.array([np.sin(a), np.cos(a)])
+    c = np.array([cx, cy], float)
+    corners = [c + su * length / 2 * u + sn * height / 2 * n for su, sn in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+    return TextBox(text, tuple(map(tuple, corners)), 0.99)
+
+
+def test_name_words_read_as_separate_boxes_join_in_reading_order():
+    # one line read as two boxes (given right word first); hand lettering spaces words widely
+    assert name_of([box("Room", 675, 1725, 781, 1772), box("Baggage", 482, 1722, 660, 1780)])[0] == "Baggage Room"
+    assert name_of([box("Passage", 1385, 2051, 1549, 2109), box("Trucking", 1109, 2050, 1284, 2109)])[0] == \
+        "Trucking Passage"
+    # upright words in one column read from the bottom up; upright lines stack left to right
+    column = [turned_box(w, 1000, y, 110, 50, 90) for w, y in (("Concourse", 1050), ("Traction", 1190), ("West", 1330))]
+    assert name_of(column)[0] == "West Traction Concourse"
+    assert name_of([turned_box("Toilets", 1740, 1800, 120, 40, 90), turned_box("Men's", 1695, 1800, 100, 40, 90)])[0] \
+        == "Men's Toilets"
+    # a scan a few degrees askew: lines still stack in order, their slants differing
+    askew = [turned_box("Facilities", 2235, 1971, 172, 53, -2.7), turned_box("Mail", 2245, 1919, 96, 60, 3.0)]
+    assert name_of(askew)[0] == "Mail Facilities"
+    # lines further apart than a line's height, or words far apart, stay apart: the larger wins
+    assert name_of([box("Waiting Room", 100, 100, 300, 140), box("Shop", 100, 230, 160, 270)])[0] == "Waiting Room"
+    assert name_of([box("Kitchen", 100, 100, 240, 140), box("Store", 400, 100, 480, 140)])[0] == "Kitchen"
+    # lines far apart are two names, whichever way the largest line reads
+    hall = [turned_box("West Traction Concourse", 1000, 1200, 420, 56, 90), box("Ticket", 1258, 1063, 1391, 1131),
+            box("Steam Concourse", 1184, 1680, 1457, 1738)]
+    assert name_of(hall)[0] == "West Traction Concourse"
+    # two lines read close enough to overlap are still two lines, top first
+    assert name_of([box("Roam", 63, 203, 90, 217), box("Seminar", 57, 197, 95, 210)])[0] == "Seminar Roam"
+
+
 def _corridor_with_gap(room_behind: bool):
     """A horizontal corridor (label 1, rows 40-60) with a 20-px bridged gap in its top wall at
     x 100-120 leading to label 2: a room reaching past both ends of the gap, or a corridor stub
@@ -949,3 +983,23 @@ def test_a_map_built_on_spaces_read_once_is_the_map_built_alone_and_leaves_them_
     assert (spaces.labels == labels).all() and [(d.rooms, d.kind) for d in spaces.doors] == doors
     with pytest.raises(InvalidImageError, match="read_spaces of its"):
         build_map(plan[:100], texts, spaces=spaces)  # another plan's spaces
+
+
+def _plan_with_frame(frame_door: bool) -> np.ndarray:
+    """Two rooms joined by a door, and beside them a small closed frame (a title cartouche), with a
+    gap in its side or without."""
+    c = np.zeros((420, 760), np.uint8)
+    c[20:400, 20:26] = c[20:400, 394:400] = c[20:26, 20:400] = c[394:400, 20:400] = WALL
+    c[20:400, 200:206] = WALL
+    c[180:230, 200:206] = DOOR
+    c[300:306, 560:720] = c[360:366, 560:720] = c[300:366, 560:566] = c[300:366, 714:720] = WALL
+    if frame_door:
+        c[300:306, 620:650] = DOOR
+    return c
+
+
+def test_a_closed_frame_apart_from_the_plan_is_no_room():
+    rooms = lambda c, **o: len(build_map(c, options=GraphOptions(**o)).map.nodes_of("room"))  # noqa: E731
+    assert rooms(_plan_with_frame(False)) == 2
+    assert rooms(_plan_with_frame(False), frame_share=0) == 3
+    assert rooms(_plan_with_frame(True)) == 3  # a way in: a small building of its own

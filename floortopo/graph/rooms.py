@@ -480,6 +480,26 @@ def enclosed_fixtures(labels: np.ndarray, regions: list, doors: list, outside: n
     return found
 
 
+def lone_frames(regions: list, doors: list, footprint: np.ndarray, *, max_share: float) -> set:
+    """Labels of the spaces that are a part of the sheet on their own: the only space of a footprint
+    part under ``max_share`` of the largest part, with no door or opening. That is a title
+    cartouche, a legend or a stamp drawn closed beside the plan, not a building: one nobody can
+    enter is no place on a route either."""
+    import cv2
+
+    n, parts = cv2.connectedComponents(footprint.astype(np.uint8), connectivity=8)
+    if n <= 2 or not regions:
+        return set()
+    area = np.bincount(parts.ravel(), minlength=n)
+    area[0] = 0
+    # a contour point of a region is one of its pixels
+    part_of = {r.label: int(parts[int(r.polygon[0][1]), int(r.polygon[0][0])]) for r in regions if r.polygon}
+    per_part = np.bincount(list(part_of.values()), minlength=n)
+    entered = {label for d in doors for label in d.rooms}
+    return {label for label, part in part_of.items()
+            if part and per_part[part] == 1 and area[part] < max_share * area.max() and label not in entered}
+
+
 def islands(labels: np.ndarray, regions: list, doors: list, *, max_share: float, max_elongation: float) -> set:
     """Labels of the spaces that lie in a hole of one other space (wholly inside its outline, walls
     and all) and are under ``max_share`` of its area, and whose doors lead only into it or into

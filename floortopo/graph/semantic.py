@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import itertools
 import re
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -137,20 +139,120 @@ def clean_words(text: str) -> str:
     return " ".join(words)
 
 
-def _main_block(names: list) -> list:
-    """The largest group of vertically stacked, horizontally overlapping lines."""
-    groups: list[list] = []
+#: words of one line are at most this many text heights apart (hand lettering spaces them widely,
+#: and a letter OCR drops widens the gap), stacked lines of one name at most this many
+WORD_GAP = 2.0
+LINE_GAP = 1.0
+SNAP = 15
+
+
+@dataclass
+class _Line:
+    """Words read along one line of a name: its reading direction ``u``, the direction of the next
+    line ``n`` (``u`` turned a right angle clockwise), and its extent along each."""
+
+    boxes: list
+    u: np.ndarray
+    n: np.ndarray
+    along: tuple
+    across: tuple
+
+    @property
+    def thickness(self) -> float:
+        return self.across[1] - self.across[0]
+
+    @property
+    def size(self) -> float:
+        return (self.along[1] - self.along[0]) * self.thickness
+
+    def box(self):
+        """The line as one text box: its words in reading order, the bounds of them all."""
+        from ..ocr.base import TextBox
+
+        words = sorted(self.boxes, key=lambda b: float(np.dot(b.centre, self.u)))
+        pts = np.asarray([p for b in words for p in b.quad], float)
+        (x0, y0), (x1, y1) = pts.min(axis=0), pts.max(axis=0)
+        return TextBox(" ".join(b.text for b in words), ((x0, y0), (x1, y0), (x1, y1), (x0, y1)),
+                       min(b.score for b in words))
+
+
+def _reading(box) -> tuple:
+    """A text box's reading direction (unit vector) from its quad's long side: left to right, and
+    bottom to top where it stands upright (as plans letter vertical text); within ``SNAP`` degrees of
+    level or upright it is taken as level or upright (a scan is often askew). One or two characters,
+    or a box under 1.3 times as long as it is thick, read left to right (a glyph is taller than wide)."""
+    q = np.asarray(box.quad, float)
+    a, b = q[1] - q[0], q[2] - q[1]
+    if np.hypot(*b) > np.hypot(*a):
+        a, b = b, a
+    if len(box.text.strip()) < 3 or np.hypot(*a) < 1.3 * np.hypot(*b):
+        return np.array([1.0, 0.0])
+    u = a / np.hypot(*a)
+    if abs(u[0]) < np.sin(np.radians(SNAP)):  # upright: reads upwards
+        return np.array([0.0, -1.0])
+    if abs(u[1]) < np.sin(np.radians(SNAP)):  # level, on a plan scanned a little askew
+        return np.array([1.0, 0.0])
+    return u if u[0] > 0 else -u
+
+
+def _extent(boxes, v) -> tuple:
+    proj = [float(np.dot(p, v)) for b in boxes for p in b.quad]
+    return min(proj), max(proj)
+
+
+def _lines(names: list) -> list:
+    """Name boxes joined into lines: boxes read the same way, side by side along it, less than one
+    text height apart (OCR reads "Baggage Room" as two boxes as often as one; see ``WORD_GAP``)."""
+    lines = []
     for b in names:
-        x0, y0, x1, y1 = b.bounds
+        u = _reading(b)
+        n = np.array([-u[1], u[0]])
+        lines.append(_Line([b], u, n, _extent([b], u), _extent([b], n)))
+    joined = True
+    while joined:  # until no two lines join: a line's words may come in any order
+        joined = False
+        for i, j in itertools.combinations(range(len(lines)), 2):
+            if _same_line(lines[i], lines[j]):
+                first, other = lines[i], lines.pop(j)
+                first.boxes += other.boxes
+                first.along, first.across = _extent(first.boxes, first.u), _extent(first.boxes, first.n)
+                joined = True
+                break
+    return lines
+
+
+def _same_line(line: _Line, other: _Line) -> bool:
+    if abs(float(np.dot(line.u, other.u))) < np.cos(np.radians(15)):
+        return False
+    a0, a1 = _extent(other.boxes, line.u)
+    c0, c1 = _extent(other.boxes, line.n)
+    height = max(c1 - c0, line.thickness)
+    if abs((c0 + c1 - sum(line.across)) / 2) >= 0.5 * height:
+        return False
+    overlap = min(a1, line.along[1]) - max(a0, line.along[0])  # one over the other is two lines
+    return -WORD_GAP * height < overlap <= 0.5 * min(a1 - a0, line.along[1] - line.along[0])
+
+
+def _main_block(names: list) -> list:
+    """The largest group of stacked lines (each next line under the last, overlapping it along its
+    reading direction), as one text box per line, in reading order."""
+    groups: list[list] = []
+    for line in sorted(_lines(names), key=lambda ln: ln.across[0]):  # parallel lines share a frame
         for g in groups:
-            gx0, _, gx1, gy1 = g[-1].bounds
-            height = max(y1 - y0, g[-1].bounds[3] - g[-1].bounds[1])
-            if y0 - gy1 < 0.8 * height and min(x1, gx1) - max(x0, gx0) > 0:
-                g.append(b)
+            last = g[-1]
+            if abs(float(np.dot(line.u, last.u))) < np.cos(np.radians(15)):
+                continue
+            c0, c1 = _extent(line.boxes, last.n)
+            a0, a1 = _extent(line.boxes, last.u)
+            height = max(c1 - c0, last.thickness)
+            if last.across[0] < c0 and c0 - last.across[1] < LINE_GAP * height \
+                    and min(a1, last.along[1]) - max(a0, last.along[0]) > 0:
+                g.append(line)
                 break
         else:
-            groups.append([b])
-    return max(groups, key=lambda g: sum((b.bounds[3] - b.bounds[1]) * (b.bounds[2] - b.bounds[0]) for b in g))
+            groups.append([line])
+    best = max(groups, key=lambda g: sum(line.size for line in g))
+    return [line.box() for line in best]
 
 
 def is_corridor_name(name: str | None) -> bool:

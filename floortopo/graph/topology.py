@@ -13,7 +13,7 @@ from .corridors import is_corridor, merge_corridor_pieces, region_shape
 from .doors import DoorRegion, add_door_node, find_doors
 from .masks import denoise
 from .rooms import (doorless_small_rooms, enclosed_fixtures, exterior_mask, heavy_strokes, islands, label_rooms,
-                    sheet_footprint, split_at_necks, thinly_closed)
+                    lone_frames, sheet_footprint, split_at_necks, thinly_closed)
 from .semantic import name_of, room_texts
 from .skeleton import corridor_graph, corridor_width
 
@@ -67,6 +67,9 @@ class GraphOptions:
     # FP 46.6 -> 45.0 %, door FP 126 -> 119 % (a car's pieces and doors in its garage), one room of
     # 190 fewer; R3D train and synthetic unchanged (0.35 and 0.5 the same)
     island_share: float = 0.2
+    # the only space of a part of the sheet under frame_share of the largest part, with no door or
+    # opening, is a title cartouche or legend drawn closed (see lone_frames; 0: off)
+    frame_share: float = 0.1
     # a "door" narrower than this share of the plan's median door is a crack the network left in a
     # wall, not a way through, unless no other door joins its rooms (see _without_cracks). Tuning sets
     # (auto maps, door FP, recall unchanged on each): R3D train's last 18 21.5 -> 19.0 %, 10 CVC-FP
@@ -167,6 +170,8 @@ def read_spaces(classes: np.ndarray, options: GraphOptions = GraphOptions()) -> 
             labels[y0:y0 + crop.shape[0], x0:x0 + crop.shape[1]][crop] = d.rooms[0]
     doors = [d for d in doors if d.kind != "stray"]
     fixtures = enclosed_fixtures(labels, regions, doors, outside, reach=masks.thickness + 2)
+    if options.frame_share > 0:
+        fixtures |= lone_frames(regions, doors, footprint, max_share=options.frame_share)
     found = islands(labels, regions, doors, max_share=options.island_share,
                     max_elongation=options.min_elongation) if options.island_share > 0 else set()
     lap("doors")
