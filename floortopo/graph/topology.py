@@ -68,7 +68,9 @@ class GraphOptions:
     # 190 fewer; R3D train and synthetic unchanged (0.35 and 0.5 the same)
     island_share: float = 0.2
     # the only space of a part of the sheet under frame_share of the largest part, with no door or
-    # opening, is a title cartouche or legend drawn closed (see lone_frames; 0: off)
+    # opening, is a title cartouche or legend drawn closed (see lone_frames; 0: off). Tuning sets,
+    # auto's maps: CVC-FP's 61 training-family plans false rooms 99 -> 98 (plan 10's title oval),
+    # R3D train's 58 and the synthetic tuning plans unchanged
     frame_share: float = 0.1
     # a "door" narrower than this share of the plan's median door is a crack the network left in a
     # wall, not a way through, unless no other door joins its rooms (see _without_cracks). Tuning sets
