@@ -140,7 +140,8 @@ def clean_words(text: str) -> str:
 
 
 #: words of one line are at most this many text heights apart (hand lettering spaces them widely,
-#: and a letter OCR drops widens the gap), stacked lines of one name at most this many
+#: and a letter OCR drops widens the gap), stacked lines of one name at most this many; boxes within
+#: SNAP degrees of level or upright are taken as level or upright, and lines as parallel
 WORD_GAP = 2.0
 LINE_GAP = 1.0
 SNAP = 15
@@ -176,7 +177,7 @@ class _Line:
                        min(b.score for b in words))
 
 
-def _reading(box) -> tuple:
+def _reading(box) -> np.ndarray:
     """A text box's reading direction (unit vector) from its quad's long side: left to right, and
     bottom to top where it stands upright (as plans letter vertical text); within ``SNAP`` degrees of
     level or upright it is taken as level or upright (a scan is often askew). One or two characters,
@@ -201,8 +202,8 @@ def _extent(boxes, v) -> tuple:
 
 
 def _lines(names: list) -> list:
-    """Name boxes joined into lines: boxes read the same way, side by side along it, less than one
-    text height apart (OCR reads "Baggage Room" as two boxes as often as one; see ``WORD_GAP``)."""
+    """Name boxes joined into lines: boxes read the same way, side by side along it, at most
+    ``WORD_GAP`` text heights apart (OCR reads "Baggage Room" as two boxes as often as one)."""
     lines = []
     for b in names:
         u = _reading(b)
@@ -221,8 +222,12 @@ def _lines(names: list) -> list:
     return lines
 
 
+def _parallel(u, v) -> bool:
+    return abs(float(np.dot(u, v))) >= np.cos(np.radians(SNAP))
+
+
 def _same_line(line: _Line, other: _Line) -> bool:
-    if abs(float(np.dot(line.u, other.u))) < np.cos(np.radians(15)):
+    if not _parallel(line.u, other.u):
         return False
     a0, a1 = _extent(other.boxes, line.u)
     c0, c1 = _extent(other.boxes, line.n)
@@ -240,7 +245,7 @@ def _main_block(names: list) -> list:
     for line in sorted(_lines(names), key=lambda ln: ln.across[0]):  # parallel lines share a frame
         for g in groups:
             last = g[-1]
-            if abs(float(np.dot(line.u, last.u))) < np.cos(np.radians(15)):
+            if not _parallel(line.u, last.u):
                 continue
             c0, c1 = _extent(line.boxes, last.n)
             a0, a1 = _extent(line.boxes, last.u)
