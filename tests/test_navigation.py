@@ -270,6 +270,46 @@ def test_scale_read_off_dimension_lines_within_5_percent():
     assert checked == 3
 
 
+def test_dimension_lines_read_where_the_text_box_takes_in_its_line_and_stray_figures_disagree():
+    """OCR's box round a figure often reaches over the line it sits on (CVC-FP's chains), and
+    figures printed inside rooms or beside another chain give spans that agree with nothing: the
+    scale comes from the figures that agree."""
+    import cv2
+
+    from floortopo.graph.scale import scale_from_dimension_lines
+    from floortopo.ocr import TextBox
+
+    img = np.full((200, 700, 3), 255, np.uint8)
+    cv2.line(img, (50, 60), (650, 60), (0, 0, 0), 1)
+    boxes = []
+    for a, b, label in ((50, 200, "3.00"), (200, 450, "5.00"), (450, 650, "4.00")):  # 0.02 m a pixel
+        for x in (a, b):
+            cv2.line(img, (x, 53), (x, 67), (0, 0, 0), 1)
+        c = (a + b) // 2
+        cv2.putText(img, label, (c - 20, 57), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 1)
+        boxes.append(TextBox(label, ((c - 21, 44), (c + 21, 44), (c + 21, 64), (c - 21, 64)), 0.9))  # over the line
+    cv2.line(img, (100, 150), (160, 150), (0, 0, 0), 1)  # a figure by a short line of something else
+    cv2.line(img, (100, 144), (100, 156), (0, 0, 0), 1)
+    cv2.line(img, (160, 144), (160, 156), (0, 0, 0), 1)
+    cv2.putText(img, "9.50", (110, 146), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 1)
+    boxes.append(TextBox("9.50", ((109, 133), (151, 133), (151, 147), (109, 147)), 0.9))
+    est = scale_from_dimension_lines(boxes, img)
+    assert est["lines"] == 4 and abs(est["m_per_px"] - 0.02) <= 0.001 and est["confidence"] >= 0.5, est
+
+
+def test_a_scale_that_makes_rooms_a_tenth_of_a_square_metre_is_not_plausible():
+    """Centimetre figures read as millimetres agree with each other, ten times too small."""
+    from floortopo.graph.scale import plausible
+    from floortopo.mapschema import FloorMap
+
+    fmap = FloorMap(800, 600)
+    for k, area in enumerate((40000, 60000, 90000)):  # px
+        fmap.add_node({"id": f"room:{k}", "kind": "room", "x": 0.0, "y": 0.0, "area_px": area})
+    assert plausible(fmap, 0.01)  # 6 m²
+    assert not plausible(fmap, 0.001) and not plausible(fmap, 0.5)  # 0.06 m², 15 000 m²
+    assert plausible(FloorMap(800, 600), 0.001)  # no spaces, nothing to judge by
+
+
 def test_stairs_read_off_treads_drawn_on_the_floor():
     """A flight of treads makes a room stairs with no name to say so: nearest:stairs finds it and
     a step-free route keeps out of it; evenly spaced lines, not text or dashes, count."""

@@ -41,6 +41,20 @@ def parse_dimensions(text: str) -> tuple[float, float] | None:
     return None
 
 
+#: the median space of a floor plan at its scale lies within these m² (a scale that makes it a
+#: tenth of a square metre read centimetre figures as millimetres)
+ROOM_M2 = (1.0, 1000.0)
+
+
+def plausible(fmap, m_per_px: float) -> bool:
+    """Whether a scale gives the map's median room or corridor a floor area a room can have
+    (true for a map with no spaces: nothing to judge it by)."""
+    areas = [float(n["area_px"]) for n in fmap.nodes if n["kind"] in ("room", "corridor") and n.get("area_px")]
+    if not areas:
+        return True
+    return ROOM_M2[0] <= float(np.median(areas)) * m_per_px ** 2 <= ROOM_M2[1]
+
+
 def scale_from_room_sizes(fmap, texts) -> dict | None:
     """``{"m_per_px", "source": "dimension-text", "confidence", "rooms"}`` from the room-size texts
     among ``texts`` (OCR boxes), or None when no room's printed size fits its extent.
@@ -116,8 +130,11 @@ def scale_from_dimension_lines(texts, rgb: np.ndarray) -> dict | None:
     For each horizontal text that is a length alone (:func:`parse_length`), the drawn line running
     under or over it (ink along the text's whole width, within two text heights) is followed to the
     tick marks (strokes across it) nearest either side of the text: the span between them is the
-    length printed. The scale is the median; the confidence the share within 5 % of it, less when
-    fewer than three dimensions were read."""
+    length printed. Figures printed inside rooms, and figures that take another chain's line, give
+    spans that agree with nothing, so the scale is the median of the largest set of values within
+    5 % of each other's median, and the confidence grows with that set's size: full where it holds
+    half the values (or five), and under one half for two (two figures that agree may have measured
+    one wrong line twice; three are needed for a scale the map uses)."""
     from ..raster import dark_ink
 
     ink = dark_ink(rgb)
@@ -132,10 +149,10 @@ def scale_from_dimension_lines(texts, rgb: np.ndarray) -> dict | None:
             values.append(metres / span)
     if not values:
         return None
-    scale = float(np.median(values))
-    agree = float(np.mean([abs(v - scale) / scale <= 0.05 for v in values]))
+    agreeing = max(([w for w in values if abs(w - v) <= 0.05 * v] for v in values), key=len)
+    scale = float(np.median(agreeing))
     return {"m_per_px": round(scale, 6), "source": "dimension-line",
-            "confidence": round(agree * min(1.0, len(values) / 3), 3), "lines": len(values)}
+            "confidence": round(min(1.0, len(agreeing) / max(5.0, len(values) / 2)), 3), "lines": len(values)}
 
 
 def _dimension_span(ink: np.ndarray, x0: float, y0: float, x1: float, y1: float) -> float | None:
@@ -147,12 +164,13 @@ def _dimension_span(ink: np.ndarray, x0: float, y0: float, x1: float, y1: float)
     a, b = max(0, int(x0)), min(w, int(np.ceil(x1)))
     if b - a < 4:
         return None
-    rows = sorted(list(range(int(y1), int(y1) + 2 * th + 4)) + list(range(int(y0) - 2 * th - 4, int(y0))),
-                  key=lambda r: min(abs(r - y1), abs(r - y0)))
-    for r in rows:
+    # rows from the text's middle outwards: OCR's box often takes in the line the figure sits on.
+    # A line under the text has clear paper under it, one over the text clear paper over it
+    mid = int(round((y0 + y1) / 2))
+    rows = [(r, 3) for r in range(mid, int(y1) + 2 * th + 4)] + [(r, -3) for r in range(int(y0) - 2 * th - 4, mid)]
+    for r, away in sorted(rows, key=lambda row: abs(row[0] - mid)):
         # a thin line (not a wall or the text's own strokes) along the text's whole width
-        if not (4 <= r < h - 4) or ink[r, a:b].mean() < 0.9 or \
-                ink[r - 3, a:b].mean() > 0.3 or ink[r + 3, a:b].mean() > 0.3:
+        if not (4 <= r < h - 4) or ink[r, a:b].mean() < 0.9 or ink[r + away, a:b].mean() > 0.3:
             continue
         left, right = _tick(ink, r, cx, -1, longest=4 * th), _tick(ink, r, cx, 1, longest=4 * th)
         if left is not None and right is not None and right - left > b - a:
