@@ -132,7 +132,7 @@ def scale_from_dimension_lines(texts, rgb: np.ndarray) -> dict | None:
     tick marks (strokes across it) nearest either side of the text: the span between them is the
     length printed. Figures printed inside rooms, and figures that take another chain's line, give
     spans that agree with nothing, so the scale is the median of the largest set of values within
-    5 % of each other's median, and the confidence grows with that set's size: full where it holds
+    5 % of one of them, and the confidence grows with that set's size: full where it holds
     half the values (or five), and under one half for two (two figures that agree may have measured
     one wrong line twice; three are needed for a scale the map uses)."""
     from ..raster import dark_ink
