@@ -131,8 +131,9 @@ class Pipeline:
 
     def _scale(self, fmap, texts, rgb) -> dict | None:
         """The user's scale, else what the plan prints: room sizes, or where they give no sure
-        scale, dimension lines that give its rooms a room's size, whichever is surer (None without any)."""
-        from .graph.scale import plausible, scale_from_dimension_lines, scale_from_room_sizes
+        scale, dimension lines that give its rooms a room's size (in centimetres where millimetres do not),
+        whichever is surer (None without any)."""
+        from .graph.scale import checked_scale, scale_from_dimension_lines, scale_from_room_sizes
 
         if self.config.scale:
             return {"m_per_px": self.config.scale, "source": "user", "confidence": 1.0}
@@ -140,9 +141,9 @@ class Pipeline:
         if by_rooms and by_rooms["confidence"] >= 0.5:
             return by_rooms
         by_lines = scale_from_dimension_lines(texts, rgb) if texts else None
-        # one or two lines, lines that disagree, or figures of a unit not theirs (cm read as mm)
-        if by_lines and (by_lines["confidence"] < 0.5 or not plausible(fmap, by_lines["m_per_px"])):
+        if by_lines and by_lines["confidence"] < 0.5:  # one or two lines, or lines that disagree
             by_lines = None
+        by_lines = checked_scale(fmap, by_lines)  # figures of a unit not theirs (cm read as mm)
         found = [s for s in (by_rooms, by_lines) if s]
         return max(found, key=lambda s: s["confidence"]) if found else None
 

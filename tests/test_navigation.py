@@ -298,8 +298,9 @@ def test_dimension_lines_read_where_the_text_box_takes_in_its_line_and_stray_fig
 
 
 def test_a_scale_that_makes_rooms_a_tenth_of_a_square_metre_is_not_plausible():
-    """Centimetre figures read as millimetres agree with each other, ten times too small."""
-    from floortopo.graph.scale import plausible
+    """Centimetre figures read as millimetres agree with each other, ten times too small: read as
+    centimetres where they were bare whole numbers."""
+    from floortopo.graph.scale import checked_scale, plausible
     from floortopo.mapschema import FloorMap
 
     fmap = FloorMap(800, 600)
@@ -308,6 +309,11 @@ def test_a_scale_that_makes_rooms_a_tenth_of_a_square_metre_is_not_plausible():
     assert plausible(fmap, 0.01)  # 6 m²
     assert not plausible(fmap, 0.001) and not plausible(fmap, 0.5)  # 0.06 m², 15 000 m²
     assert plausible(FloorMap(800, 600), 0.001)  # no spaces, nothing to judge by
+    read = {"m_per_px": 0.001, "source": "dimension-line", "confidence": 1.0, "figures": "mm"}
+    assert checked_scale(fmap, read)["m_per_px"] == 0.01 and checked_scale(fmap, read)["figures"] == "cm"
+    assert checked_scale(fmap, {**read, "figures": None}) is None  # metre figures: no other reading
+    assert checked_scale(fmap, {**read, "m_per_px": 0.01}) == {**read, "m_per_px": 0.01}
+    assert checked_scale(fmap, None) is None
 
 
 def test_stairs_read_off_treads_drawn_on_the_floor():

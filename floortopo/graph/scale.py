@@ -138,7 +138,7 @@ def scale_from_dimension_lines(texts, rgb: np.ndarray) -> dict | None:
     from ..raster import dark_ink
 
     ink = dark_ink(rgb)
-    values = []
+    values, whole = [], []  # metres per pixel; whether the figure was a bare whole number (read as mm)
     for t in texts:
         metres = parse_length(t.text)
         x0, y0, x1, y1 = t.bounds
@@ -147,12 +147,28 @@ def scale_from_dimension_lines(texts, rgb: np.ndarray) -> dict | None:
         span = _dimension_span(ink, x0, y0, x1, y1)
         if span:
             values.append(metres / span)
+            whole.append(bool(re.fullmatch(r"\s*\d+\s*", t.text)))
     if not values:
         return None
-    agreeing = max(([w for w in values if abs(w - v) <= 0.05 * v] for v in values), key=len)
-    scale = float(np.median(agreeing))
-    return {"m_per_px": round(scale, 6), "source": "dimension-line",
-            "confidence": round(min(1.0, len(agreeing) / max(5.0, len(values) / 2)), 3), "lines": len(values)}
+    agreeing = max(([k for k, w in enumerate(values) if abs(w - v) <= 0.05 * v] for v in values), key=len)
+    scale = float(np.median([values[k] for k in agreeing]))
+    out = {"m_per_px": round(scale, 6), "source": "dimension-line",
+           "confidence": round(min(1.0, len(agreeing) / max(5.0, len(values) / 2)), 3), "lines": len(values)}
+    if all(whole[k] for k in agreeing):
+        out["figures"] = "mm"  # bare whole numbers: millimetres as CAD prints them, or centimetres
+    return out
+
+
+def checked_scale(fmap, scale: dict | None) -> dict | None:
+    """A dimension-line scale as the map can use it: as read where it gives the map's rooms a room's
+    size (:func:`plausible`); read in centimetres where its figures were bare whole numbers taken as
+    millimetres and only centimetres give rooms a room's size (French and Spanish plans print
+    ``350`` for 3.50 m); else None."""
+    if scale is None or plausible(fmap, scale["m_per_px"]):
+        return scale
+    if scale.get("figures") == "mm" and plausible(fmap, 10 * scale["m_per_px"]):
+        return {**scale, "m_per_px": round(10 * scale["m_per_px"], 6), "figures": "cm"}
+    return None
 
 
 def _dimension_span(ink: np.ndarray, x0: float, y0: float, x1: float, y1: float) -> float | None:
