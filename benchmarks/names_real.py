@@ -6,12 +6,12 @@ each name on a space of its own).
 
 Truth (``benchmarks/truth/*_names.json``): every name printed inside the building, hand-checked,
 with a point in the space it names. A name is found when the smallest room or corridor polygon of
-the map that holds its point (or the nearest within 20 px) carries it (every word of it, lower-cased, in any order, a close
-spelling allowed: an OCR's "Maii Facilities" is Mail Facilities; at most one word more) and no
-truth name before it took
-that node. Without ``--map`` the plan is mapped with the default command's pipeline. No rule was
-tuned on these plans' names before the first run; say in the results which runs came after a change
-looked at on them. Writes a section of benchmarks/results/names_real.md.
+the map that holds its point (or the nearest within ``REACH`` px) carries it: every word of it,
+lower-cased, in any order, a close spelling allowed (an OCR's "Maii Facilities" is Mail
+Facilities), at most one word more; and no truth name before it took that node. Without ``--map``
+the plan is mapped with the default command's pipeline. No rule was tuned on these plans' names
+before the first run; say in the results which runs came after a change looked at on them. Writes
+a section of benchmarks/results/names_real.md.
 """
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 HERE = Path(__file__).resolve().parent
 #: a truth word is read when a word of the node's name is at least this alike (OCR's "Maii" is "Mail")
 LIKE = 0.75
+#: px from a name's point to the space it names, where the point falls on ink no space covers
 REACH = 20
 
 
