@@ -489,17 +489,13 @@ def lone_frames(regions: list, doors: list, footprint: np.ndarray, *, max_share:
 
     # the parts labelled within SEARCH_SIDE px: a full-size label image of a 65 MP sheet is 260 MB
     f = min(1.0, SEARCH_SIDE / max(footprint.shape))
-    small = footprint.astype(np.uint8)
-    if f < 1:
-        small = cv2.resize(small, (max(1, round(small.shape[1] * f)), max(1, round(small.shape[0] * f))),
-                           interpolation=cv2.INTER_NEAREST)
-    n, parts = cv2.connectedComponents(small, connectivity=8)
+    n, parts = cv2.connectedComponents(shrunk(footprint, f).astype(np.uint8), connectivity=8)
     if n <= 2 or not regions:
         return set()
     area = np.bincount(parts.ravel(), minlength=n)
     area[0] = 0
     h, w = parts.shape
-    # a contour point of a region is one of its pixels (a part too thin to survive the shrinking is 0)
+    # a contour point of a region is one of its pixels, so its cell is set
     part_of = {r.label: int(parts[min(h - 1, int(r.polygon[0][1] * f)), min(w - 1, int(r.polygon[0][0] * f))])
                for r in regions if r.polygon}
     per_part = np.bincount(list(part_of.values()), minlength=n)
