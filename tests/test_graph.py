@@ -1003,3 +1003,43 @@ def test_a_closed_frame_apart_from_the_plan_is_no_room():
     assert rooms(_plan_with_frame(False)) == 2
     assert rooms(_plan_with_frame(False), frame_share=0) == 3
     assert rooms(_plan_with_frame(True)) == 3  # a way in: a small building of its own
+
+
+def _open_hall() -> np.ndarray:
+    """A hall (x 20..600) with a wall stub from its top half-way down, open below it, and an office
+    right of it (x 600..760) behind a door from the hall's right half."""
+    c = np.zeros((420, 780), np.uint8)
+    c[20:400, 20:26] = c[20:400, 754:760] = c[20:26, 20:760] = c[394:400, 20:760] = WALL
+    c[20:400, 600:606] = WALL
+    c[250:300, 600:606] = DOOR
+    c[20:200, 300:306] = WALL  # the stub: the two halves of the hall are open to each other below it
+    return c
+
+
+def test_a_space_printing_two_names_each_with_its_area_is_two_rooms_joined_by_a_passage():
+    texts = [box("Ticket", 120, 100, 190, 116), box("Lobby", 124, 120, 186, 136), box("38 m²", 130, 140, 180, 154),
+             box("Concourse", 400, 100, 500, 116), box("52 m²", 425, 120, 475, 134), box("Office", 650, 200, 710, 216)]
+    fmap = build_map(_open_hall(), texts).map
+    rooms = {n["name"]: n for n in fmap.nodes_of("room") + fmap.nodes_of("corridor")}
+    assert {"Ticket Lobby", "Concourse", "Office"} <= set(rooms)
+    assert len(fmap.nodes_of("room")) + len(fmap.nodes_of("corridor")) == 3
+    lobby, concourse, office = (rooms[k]["id"] for k in ("Ticket Lobby", "Concourse", "Office"))
+    passages = [n for n in fmap.nodes_of("opening") if n.get("type") == "passage"]
+    assert [sorted(n["rooms"]) for n in passages] == [sorted([lobby, concourse])]
+    assert 280 < passages[0]["x"] < 330 and passages[0]["y"] > 200  # the cut runs under the stub
+    doors = fmap.nodes_of("door")
+    assert [sorted(d["rooms"]) for d in doors] == [sorted([concourse, office])]
+    # without areas the space parts only as a hall of 25 median spaces or more: this one is 1.6
+    bare = [t for t in texts if "m²" not in t.text]
+    assert len(build_map(_open_hall(), bare).map.nodes_of("room")) == 2
+    assert len(build_map(_open_hall(), bare, GraphOptions(name_hall=1.5)).map.nodes_of("room")) == 3
+
+
+def test_one_name_printed_twice_or_read_in_two_close_boxes_or_one_area_parts_no_space():
+    twice = [box("Concourse", 120, 100, 220, 116), box("Concourse", 400, 100, 500, 116)]
+    close = [box("Ticket", 120, 100, 190, 116), box("Sellers", 200, 100, 270, 116)]  # one line, two boxes
+    one_area = [box("Salon", 120, 100, 190, 116), box("Séjour", 400, 100, 470, 116), box("44.38 m²", 400, 130, 470, 144)]
+    for texts in (twice, close, one_area):
+        fmap = build_map(_open_hall(), texts, GraphOptions(name_hall=1)).map  # a hall by its size
+        assert len(fmap.nodes_of("room")) + len(fmap.nodes_of("corridor")) == 2
+        assert not [n for n in fmap.nodes_of("opening") if n.get("type") == "passage"]

@@ -201,22 +201,50 @@ def split_at_necks(labels: np.ndarray, regions: list, *, neck: float, ratio: flo
     once it is eroded by half the neck (``skimage.segmentation.watershed``). Two parts that meet on
     both sides of an island thicker than two walls (inscribed radius over ``thickness``: a desk, a
     counter, a column drawn as an outline) are one room round it; two breaks in one wall between
-    two rooms leave an island only a wall thick between them. Updates ``labels`` in place (the first part keeps its label, the others take new ones); returns ``(regions, cuts)``,
-    a cut being ``(label_a, label_b, (x, y) centre, width px)`` of the line where two parts meet."""
-    import cv2
+    two rooms leave an island only a wall thick between them. Updates ``labels`` in place (the
+    first part keeps its label, the others take new ones); returns ``(regions, cuts)``, a cut being
+    ``(label_a, label_b, (x, y) centre, width px)`` of the line where two parts meet."""
+    def parts(reg, mine, grain):
+        return _neck_parts(mine, neck / 2 / grain, ratio, min_area / grain ** 2, thickness / grain)
 
-    out, cuts = [], []
+    regions, cuts, _ = _split_spaces(labels, regions, parts, NECK_BOX)
+    return regions, cuts
+
+
+def split_at_names(labels: np.ndarray, regions: list, seeds: dict, *, min_area: float):
+    """Split each space that holds names printed apart from each other into a part per name: the
+    plan letters each room of an open hall (concourses and a ticket lobby drawn open to each other,
+    a kitchen open to its living room) where no wall parts them. ``seeds`` maps a space's label to
+    the boxes ``(x0, y0, x1, y1)`` of its names (two or more); the parts are the watershed basins of
+    the space's distance transform from those boxes, so they meet where the space narrows between
+    the names, and a part under ``min_area`` px gives up its name (the smallest first: a label by a
+    wall, a fixture's). Updates ``labels`` in place like :func:`split_at_necks`; returns
+    ``(regions, cuts, parts)``, ``parts`` mapping each split space's label to its parts' labels."""
+    def parts(reg, mine, grain):
+        x, y = reg.bbox[:2]
+        boxes = [tuple(int(round(v)) for v in ((x0 - x) / grain, (y0 - y) / grain, (x1 - x) / grain + 1,
+                                                 (y1 - y) / grain + 1))
+                 for x0, y0, x1, y1 in seeds.get(reg.label, ())]
+        basins = _seeded_basins(mine, boxes, min_area / grain ** 2) if len(boxes) >= 2 else None
+        return basins, (_basin_cuts(basins) if basins is not None else [])
+
+    return _split_spaces(labels, regions, parts, NAME_BOX)
+
+
+def _split_spaces(labels: np.ndarray, regions: list, parts, max_box: int):
+    """Each region parted by ``parts(region, mask, grain)`` -> ``(basins 1..k or None, cut lines)``
+    on its mask at 1/grain of its size, its box then at most ``max_box`` px: ``(regions, cuts,
+    {label: part labels})`` (see :func:`split_at_necks`)."""
+    out, cuts, split = [], [], {}
     next_label = int(labels.max()) + 1
-    half = neck / 2
     for reg in regions:
         x, y, w, h = reg.bbox
         view = labels[y:y + h, x:x + w]
         mine = view == reg.label
         # a space of a large sheet (an open-plan floor) is parted at a coarser grain: the watershed
         # holds some 30 bytes a pixel of the space's box, 2 GB for a 65 MP sheet's one floor
-        grain = max(1, int(np.ceil((w * h / NECK_BOX) ** 0.5)))
-        basins, cut_lines = _neck_parts(mine if grain == 1 else _coarse(mine, grain), half / grain,
-                                        ratio, min_area / grain ** 2, thickness / grain)
+        grain = max(1, int(np.ceil((w * h / max_box) ** 0.5)))
+        basins, cut_lines = parts(reg, mine if grain == 1 else _coarse(mine, grain), grain)
         if basins is not None and grain > 1:
             basins, cut_lines = _fine(basins, mine, grain), [
                 (a, b, (grain * (cx + 0.5), grain * (cy + 0.5)), grain * width, pieces)
@@ -228,16 +256,43 @@ def split_at_necks(labels: np.ndarray, regions: list, *, neck: float, ratio: flo
         new = np.array([0, reg.label] + list(range(next_label, next_label + count - 1)), np.int32)
         next_label += count - 1
         view[mine] = new[basins[mine]]
+        split[reg.label] = [int(v) for v in new[1:]]
         for k in range(1, count + 1):
             ys, xs = np.nonzero(basins == k)
             box = (x + int(xs.min()), y + int(ys.min()), int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1))
             out.append(describe_region(labels, int(new[k]), box))
         cuts.extend((int(new[a]), int(new[b]), (cx + x, cy + y), width) for a, b, (cx, cy), width, _ in cut_lines)
-    return out, cuts
+    return out, cuts, split
+
+
+def _seeded_basins(mine: np.ndarray, boxes: list, min_area: float):
+    """Basin labels 1..k (k >= 2) of the space ``mine``: each pixel goes to the seed box it is
+    cheapest to walk from, a step costing the more the nearer the walls (1 / distance to them), so
+    the parts meet where the space narrows between the names; every basin at least ``min_area`` px
+    (the smallest's seed is given up until they are); None when fewer than two seeds are left."""
+    import cv2
+    from skimage.graph import MCP_Geometric
+
+    dist = cv2.distanceTransform(np.pad(mine, 1).astype(np.uint8), cv2.DIST_L2, 5)[1:-1, 1:-1]
+    costs = np.where(mine, 1.0 / np.maximum(dist, 1.0), np.inf)
+    walks = []
+    for x0, y0, x1, y1 in boxes:
+        ys, xs = np.nonzero(mine[max(0, y0):max(0, y1), max(0, x0):max(0, x1)])
+        if len(ys):
+            walks.append(MCP_Geometric(costs).find_costs(list(zip(ys + max(0, y0), xs + max(0, x0))))[0])
+    while len(walks) >= 2:
+        basins = np.where(mine, np.argmin(walks, axis=0) + 1, 0).astype(np.int32)
+        areas = np.bincount(basins.ravel(), minlength=len(walks) + 1)[1:]
+        if areas.min() >= min_area:
+            return basins
+        walks.pop(int(np.argmin(areas)))
+    return None
 
 
 #: the largest box (px) of a space that split_at_necks parts at full size
 NECK_BOX = 16_000_000
+#: ...and split_at_names (a walk from each name over the space: the parts need no finer grain)
+NAME_BOX = 1_000_000
 
 
 def _neck_parts(mine: np.ndarray, half: float, ratio: float, min_area: float, thickness: float):

@@ -63,26 +63,65 @@ def name_of(boxes) -> tuple[str | None, str | None, tuple | None]:
     Name lines are joined top to bottom when they stack (multi-line names); dimension and area
     strings are never names; a room number alone names the room.
     """
-    names = _attach_short_numbers([b for b in boxes if text_role(b.text) == "name"],
-                                  [b for b in boxes if SHORT_NUMBER.match(b.text)])
     numbers = [b for b in boxes if text_role(b.text) == "number"]
     number = numbers[0].text.strip() if numbers else None
-    if not names:
-        if number:
-            return number, number, numbers[0].centre
-        return None, None, None
+    blocks = _name_blocks(boxes)
+    if blocks and blocks[0][0]:  # the largest group of lines, unless it is all debris
+        text, bounds, _ = blocks[0]
+        return text, number, ((bounds[0] + bounds[2]) / 2, (bounds[1] + bounds[3]) / 2)
+    return (number, number, numbers[0].centre) if number else (None, None, None)
+
+
+def name_blocks(boxes) -> list[tuple[str, tuple, float]]:
+    """``(name, (x0, y0, x1, y1), text height)`` of each separate name among the texts of one space
+    (groups of stacked lines, see :func:`_blocks`), the largest first; dimension and area strings
+    and lines of misread figures are no names. :func:`name_of` names a room by the first."""
+    return [b for b in _name_blocks(boxes) if b[0]]
+
+
+def _name_blocks(boxes) -> list[tuple[str, tuple, float]]:
+    """:func:`name_blocks` with a block whose lines are all debris kept, its name ``""``."""
+    names = _attach_short_numbers([b for b in boxes if text_role(b.text) == "name"],
+                                  [b for b in boxes if SHORT_NUMBER.match(b.text)])
     names.sort(key=lambda b: b.bounds[1])
-    block = _main_block(names)
-    lines = [w for w in (clean_words(b.text) for b in block) if w]
-    # a stacked line joins the name only if it has a word in it ("Station"), not misread figures ("39 55gt")
-    lines = [w for k, w in enumerate(lines) if len(lines) == 1 or sum(c.isalpha() for c in w) >= 3
-             or re.fullmatch(r"[A-Za-z]{1,2}", w) or SHORT_NUMBER.match(w)]
-    text = " ".join(lines)
-    if not text:
-        return (number, number, numbers[0].centre) if number else (None, None, None)
-    xs = [v for b in block for v in (b.bounds[0], b.bounds[2])]
-    ys = [v for b in block for v in (b.bounds[1], b.bounds[3])]
-    return text, number, ((min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2)
+    out = []
+    for block in _blocks(names):
+        lines = [w for w in (clean_words(b.text) for b in block) if w]
+        # a stacked line joins the name only if it has a word in it ("Station"), not misread figures ("39 55gt")
+        lines = [w for w in lines if len(lines) == 1 or sum(c.isalpha() for c in w) >= 3
+                 or re.fullmatch(r"[A-Za-z]{1,2}", w) or SHORT_NUMBER.match(w)]
+        xs = [v for b in block for v in (b.bounds[0], b.bounds[2])]
+        ys = [v for b in block for v in (b.bounds[1], b.bounds[3])]
+        height = min(min(b.bounds[3] - b.bounds[1], b.bounds[2] - b.bounds[0]) for b in block)
+        out.append((" ".join(lines), (min(xs), min(ys), max(xs), max(ys)), float(height)))
+    return out
+
+
+def separate_names(boxes, *, gap: float) -> tuple[list, bool]:
+    """The boxes ``(x0, y0, x1, y1)`` of the names among one space's texts that name rooms of their
+    own: each a word of three letters or more, unlike the larger names before it, and at least
+    ``gap`` text heights from each of them (see :func:`name_blocks`; a second line OCR reads apart
+    or a name printed twice is no second room). Where the space prints room areas ("12,07 m²"), an
+    architect's plan gives each room one: only the name nearest each area figure counts (one area
+    printed under "Séjour", "Salon" and "Entrée" is one room with three names). Returns those
+    boxes and whether the space prints areas."""
+    kept = []
+    for text, bounds, height in name_blocks(boxes):
+        if not re.search(r"[A-Za-z]{3}", text) or any(text.lower() == t.lower() for t, _ in kept):
+            continue
+        if all(_box_gap(bounds, b) >= gap * height for _, b in kept):
+            kept.append((text, bounds))
+    areas = [b.bounds for b in boxes if text_role(b.text) == "area"]
+    if areas and kept:
+        nearest = {min(range(len(kept)), key=lambda k: _box_gap(kept[k][1], a)) for a in areas}
+        kept = [kept[k] for k in sorted(nearest)]
+    return [b for _, b in kept], bool(areas)
+
+
+def _box_gap(a, b) -> float:
+    dx = max(0.0, max(a[0], b[0]) - min(a[2], b[2]))
+    dy = max(0.0, max(a[1], b[1]) - min(a[3], b[3]))
+    return float(np.hypot(dx, dy))
 
 
 def naming_texts(texts) -> list:
@@ -93,7 +132,7 @@ def naming_texts(texts) -> list:
 
 def _attach_short_numbers(names: list, short: list) -> list:
     """OCR often reads "Exam 1" as two boxes: a 1-2 digit number of the same text height just right
-    of a name line joins that line; one under a name stacks with it (``_main_block`` joins stacked
+    of a name line joins that line; one under a name stacks with it (``_blocks`` joins stacked
     lines). Taller "digits" are furniture read as text."""
     from ..ocr.base import TextBox
 
@@ -238,9 +277,9 @@ def _same_line(line: _Line, other: _Line) -> bool:
     return -WORD_GAP * height < overlap <= 0.5 * min(a1 - a0, line.along[1] - line.along[0])
 
 
-def _main_block(names: list) -> list:
-    """The largest group of stacked lines (each next line under the last, overlapping it along its
-    reading direction), as one text box per line, in reading order."""
+def _blocks(names: list) -> list:
+    """Groups of stacked lines (each next line under the last, overlapping it along its reading
+    direction), each as one text box per line in reading order, the largest group first."""
     groups: list[list] = []
     for line in sorted(_lines(names), key=lambda ln: ln.across[0]):  # parallel lines share a frame
         for g in groups:
@@ -256,8 +295,8 @@ def _main_block(names: list) -> list:
                 break
         else:
             groups.append([line])
-    best = max(groups, key=lambda g: sum(line.size for line in g))
-    return [line.box() for line in best]
+    groups.sort(key=lambda g: -sum(line.size for line in g))  # stable: equal sizes keep their order
+    return [[line.box() for line in g] for g in groups]
 
 
 def is_corridor_name(name: str | None) -> bool:

@@ -13,8 +13,8 @@ from .corridors import is_corridor, merge_corridor_pieces, region_shape
 from .doors import DoorRegion, add_door_node, find_doors
 from .masks import denoise
 from .rooms import (doorless_small_rooms, enclosed_fixtures, exterior_mask, heavy_strokes, islands, label_rooms,
-                    lone_frames, sheet_footprint, split_at_necks, thinly_closed)
-from .semantic import name_of, room_texts
+                    lone_frames, sheet_footprint, split_at_names, split_at_necks, thinly_closed)
+from .semantic import name_of, room_texts, separate_names
 from .skeleton import corridor_graph, corridor_width
 
 
@@ -94,6 +94,17 @@ class GraphOptions:
     # door FP 13.3 -> 16.0 % (washbasins against walls), synthetic 4.7 -> 5.3 %
     through_wall: float = 1.5
     through_share: float = 0.6
+    # a space that holds names printed name_gap text heights apart or more is split into a part per
+    # name, each at least name_part of the median space (see split_at_names; 0: off): where it prints
+    # room areas, a name per area; where it prints none, only a hall of name_hall median spaces or more
+    # (R3D's truth keeps an open-plan "Kitchen" and "Reception Room" one room: those spaces are at most
+    # 18 median spaces on R3D train; Cleveland's concourses and lobby 140-240). Tuning sets, auto maps:
+    # CVC-FP's training families (first 33 plans) rooms by IoU R/P 73.5/79.7 -> 85.0/81.5, R3D train's
+    # 60 room FP 90 -> 91, rooms and doors the same, synthetic tuning plans unchanged; Cleveland's
+    # printed names 19 -> 24 of 44 (gap 2, not 3: its hand lettering is large)
+    name_part: float = 0.25
+    name_gap: float = 2.0
+    name_hall: float = 25.0
     min_elongation: float = 4.0  # corridor shape rule
     min_doors: int = 3
     corner_angle: float = 40.0  # degrees of turn that make a corridor corner
@@ -203,6 +214,8 @@ def build_map(classes: np.ndarray, texts=(), options: GraphOptions = GraphOption
         labels[np.isin(labels, list(fixtures))] = 0
         regions = [r for r in regions if r.label not in fixtures]
         doors = [d for d in doors if not fixtures & set(d.rooms)]
+    if options.name_part > 0 and texts:
+        regions, doors = _split_by_names(labels, regions, doors, texts, options)
     by_room = room_texts(texts, labels)
     named = {r.label: name_of(by_room.get(r.label, [])) for r in regions}
     lap("names")
@@ -254,6 +267,61 @@ def _drop_margins(masks, labels, regions, footprint, options):
     footprint = footprint & ~np.isin(labels, list(margins))
     labels[~footprint] = 0
     return footprint, [r for r in regions if r.label not in margins]
+
+
+def _split_by_names(labels, regions, doors, texts, options):
+    """``regions`` and ``doors`` with each space that holds names printed apart split into a part
+    per name (see :func:`~floortopo.graph.rooms.split_at_names`; ``labels`` in place): each door
+    then joins the part it touches, and parts no door joins meet at an opening of type "passage".
+    A space that prints room areas is split by them (see :func:`separate_names`); one that prints
+    none only where it is a hall of name_hall median spaces or more."""
+    median = float(np.median([r.area for r in regions])) if regions else 0.0
+    area = {r.label: r.area for r in regions}
+    seeds = {}
+    for label, boxes in room_texts(texts, labels).items():
+        found, sized = separate_names(boxes, gap=options.name_gap)
+        if len(found) >= 2 and (sized or area.get(label, 0) >= options.name_hall * median):
+            seeds[label] = found
+    if not seeds:
+        return regions, doors
+    regions, cuts, parts = split_at_names(labels, regions, seeds, min_area=options.name_part * median)
+    if not parts:
+        return regions, doors
+    doors = [replace(d, rooms=tuple(_part_at(labels, d, r, parts[r]) if r in parts else r for r in d.rooms))
+             for d in doors]
+    return regions, doors + _passages(cuts, doors)
+
+
+def _part_at(labels, door, label: int, parts: list) -> int:
+    """The part of the split space ``label`` that ``door`` touches most (its pixels grown by a few),
+    else the part nearest its centre."""
+    import cv2
+
+    h, w = labels.shape
+    if door.pixels:
+        y0, x0, crop = door.pixels
+        pad = 3
+        ya, xa = max(0, y0 - pad), max(0, x0 - pad)
+        yb, xb = min(h, y0 + crop.shape[0] + pad), min(w, x0 + crop.shape[1] + pad)
+        grown = np.zeros((yb - ya, xb - xa), np.uint8)
+        grown[y0 - ya:y0 - ya + crop.shape[0], x0 - xa:x0 - xa + crop.shape[1]] = crop
+        grown = cv2.dilate(grown, np.ones((2 * pad + 1, 2 * pad + 1), np.uint8)) > 0
+        near = labels[ya:yb, xa:xb][grown]
+        counts = [int(np.count_nonzero(near == p)) for p in parts]
+        if max(counts) > 0:
+            return parts[int(np.argmax(counts))]
+    cx, cy = (int(round(v)) for v in door.centre)
+    reach = max(8, int(door.width))
+    while True:  # a window round the centre, widened until it takes in a part
+        ya, xa = max(0, cy - reach), max(0, cx - reach)
+        ys, xs = np.nonzero(np.isin(labels[ya:cy + reach + 1, xa:cx + reach + 1], parts))
+        if len(ys) or reach > max(h, w):
+            break
+        reach *= 2
+    if not len(ys):
+        return parts[0]
+    k = int(np.argmin((xs + xa - door.centre[0]) ** 2 + (ys + ya - door.centre[1]) ** 2))
+    return int(labels[ys[k] + ya, xs[k] + xa])
 
 
 def _median_door_width(doors) -> float | None:
