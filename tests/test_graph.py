@@ -516,6 +516,8 @@ def test_corridor_graph_empty():
     ("4.50 x 2.08m", "dimension"), ("14'9\" x 6'10\"", "dimension"), ("13'10° × 22'7*", "dimension"),
     ("120 sq ft", "area"), ("9.4 m2", "area"), ("2504A", "number"), ("Ward 3", "name"), ("X-Ray", "name"),
     ("Corridor 2600", "name"), ("3.50", "measure"),
+    # estate agents print metric sizes with imperial ones in brackets, or imperial alone in brackets
+    ("3.66m x 3.20m (12'0\" x 10'6\")", "dimension"), ("(12'8\"x11'2\")", "dimension"), ("Bedroom (2)", "name"),
 ])
 def test_text_roles(text, role):
     assert text_role(text) == role

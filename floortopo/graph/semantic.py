@@ -11,7 +11,9 @@ import numpy as np
 _NUM = r"\d+(?:[.,]\d+)?"
 _MARKS = r"[^\w\s]{0,3}"  # feet/inch marks, often read as ' " ° * ’ ”
 _LENGTH = rf"{_NUM}\s*{_MARKS}\s*(?:{_NUM}\s*{_MARKS})?\s*(?:m|mm|cm|ft|in)?\.?"
-DIMENSION = re.compile(rf"^\s*{_LENGTH}\s*[x×X*]\s*{_LENGTH}\s*$")
+_SIZE = rf"{_LENGTH}\s*[x×X*]\s*{_LENGTH}"
+# "4.50 x 2.08m", "(12'8\" x 11'2\")", and metric with imperial in brackets beside it
+DIMENSION = re.compile(rf"^\s*(?:{_SIZE}|\(\s*{_SIZE}\s*\))\s*(?:\(\s*{_SIZE}\s*\))?\s*$")
 AREA = re.compile(rf"^\s*{_NUM}\s*(?:m2|m²|sq\.?\s*ft|sqft|sf|sq\.?\s*m|ft2|ft²)\.?\s*$", re.I)
 ROOM_NUMBER = re.compile(r"^\s*[A-Z]?\d{2,5}[A-Z]?\s*$")
 MEASURE = re.compile(rf"^\s*{_NUM}\s*(?:m|mm|cm)?\s*$")
