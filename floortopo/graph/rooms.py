@@ -215,10 +215,10 @@ def split_at_names(labels: np.ndarray, regions: list, seeds: dict, *, min_area: 
     """Split each space that holds names printed apart from each other into a part per name: the
     plan letters each room of an open hall (concourses and a ticket lobby drawn open to each other,
     a kitchen open to its living room) where no wall parts them. ``seeds`` maps a space's label to
-    the boxes ``(x0, y0, x1, y1)`` of its names (two or more); the parts are the watershed basins of
-    the space's distance transform from those boxes, so they meet where the space narrows between
-    the names, and a part under ``min_area`` px gives up its name (the smallest first: a label by a
-    wall, a fixture's). Updates ``labels`` in place like :func:`split_at_necks`; returns
+    the boxes ``(x0, y0, x1, y1)`` of its names (two or more); each pixel goes to the name it is
+    cheapest to walk from, steps dearer near walls (:func:`_seeded_basins`), so the parts meet where
+    the space narrows between the names, and a part under ``min_area`` px gives up its name (the
+    smallest first: a label by a wall, a fixture's). Updates ``labels`` in place like :func:`split_at_necks`; returns
     ``(regions, cuts, parts)``, ``parts`` mapping each split space's label to its parts' labels."""
     def parts(reg, mine, grain):
         x, y = reg.bbox[:2]

@@ -99,8 +99,9 @@ class GraphOptions:
     # room areas, a name per area; where it prints none, only a hall of name_hall median spaces or more
     # (R3D's truth keeps an open-plan "Kitchen" and "Reception Room" one room: those spaces are at most
     # 18 median spaces on R3D train; Cleveland's concourses and lobby 140-240). Tuning sets, auto maps:
-    # CVC-FP's training families (first 33 plans) rooms by IoU R/P 73.5/79.7 -> 85.0/81.5, R3D train's
-    # 60 room FP 90 -> 91, rooms and doors the same, synthetic tuning plans unchanged; Cleveland's
+    # CVC-FP's training families (first 33 plans) rooms by IoU R/P 73.5/79.7 -> 85.0/81.5, R3D train
+    # room FP 200 -> 208 of 1833 (kitchens and dining areas printed with their own area in open-plan
+    # rooms R3D labels as one), rooms and doors the same, synthetic tuning plans unchanged; Cleveland's
     # printed names 19 -> 24 of 44 (gap 2, not 3: its hand lettering is large)
     name_part: float = 0.25
     name_gap: float = 2.0
