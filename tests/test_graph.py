@@ -1045,3 +1045,20 @@ def test_one_name_printed_twice_or_read_in_two_close_boxes_or_one_area_parts_no_
         fmap = build_map(_open_hall(), texts, GraphOptions(name_hall=1)).map  # a hall by its size
         assert len(fmap.nodes_of("room")) + len(fmap.nodes_of("corridor")) == 2
         assert not [n for n in fmap.nodes_of("opening") if n.get("type") == "passage"]
+
+
+def test_a_door_of_a_split_space_joins_the_part_it_touches_else_the_nearest():
+    from floortopo.graph.doors import DoorRegion
+    from floortopo.graph.topology import _part_at
+
+    labels = np.zeros((100, 200), np.int32)
+    labels[:, :100], labels[:, 100:190] = 1, 5  # two parts of one space; x 190.. is the wall and beyond
+    crop = np.ones((20, 6), bool)
+    # its pixels touch part 5; its centre is put nearer part 1, so only the pixels can choose 5
+    touching = DoorRegion((30.0, 50.0), 20.0, (1, 9), "door", pixels=(40, 190, crop))
+    assert _part_at(labels, touching, 1, [1, 5]) == 5
+    bare = DoorRegion((30.0, 50.0), 20.0, (1, 9), "door")  # no pixels (a door found across a wall)
+    assert _part_at(labels, bare, 1, [1, 5]) == 1
+    far = DoorRegion((199.0, 99.0), 2.0, (1, 9), "door")  # the window round it widens until it finds one
+    labels[:, 100:] = 0
+    assert _part_at(labels, far, 1, [1, 5]) == 1
