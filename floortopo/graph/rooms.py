@@ -291,8 +291,10 @@ def _seeded_basins(mine: np.ndarray, boxes: list, min_area: float):
 
 #: the largest box (px) of a space that split_at_necks parts at full size
 NECK_BOX = 16_000_000
-#: ...and split_at_names (a walk from each name over the space: the parts need no finer grain)
-NAME_BOX = 1_000_000
+#: ...and split_at_names (a walk from each name over the space: the parts need no finer grain; at
+#: 1 MP Cleveland's names took 2.9 s a build, at 0.25 MP 0.7 s for the same parts, and R3D train's
+#: and CVC-FP's training maps are the same but one room more by IoU on CVC-FP)
+NAME_BOX = 250_000
 
 
 def _neck_parts(mine: np.ndarray, half: float, ratio: float, min_area: float, thickness: float):
