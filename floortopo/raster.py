@@ -90,15 +90,23 @@ def ridge_widths(mask: np.ndarray, quantiles) -> tuple:
 #: does not count)
 SHEET_GAP = 0.04
 SHEET_SHARE = 0.25
+#: ...and the gap that parts buildings for their footprints: floors drawn closer together than
+#: SHEET_GAP (an estate agent's ground and first floor a metre apart) are buildings of their own, or
+#: the gap closing makes the strip between them a space that joins the floors through their windows.
+#: Tuning sets (auto's maps): R3D train room FP 208 -> 201, door FP 274 -> 253 for 1 room and 3 doors
+#: fewer; CVC-FP's training families room FP 133 -> 130, door FP 178 -> 162, one door more; synthetic
+#: tuning plans the same (0.03: R3D train only part of that, CVC-FP none)
+FOOTPRINT_GAP = 0.015
 
 
-def sheet_groups(mask: np.ndarray) -> tuple[np.ndarray, list]:
-    """``(labels, plans)``: ``mask`` (a small copy of a sheet's drawing) in groups :data:`SHEET_GAP`
-    apart, and the labels of those that are plans; ``plans`` is empty for a sheet of one plan."""
+def sheet_groups(mask: np.ndarray, gap: float = SHEET_GAP) -> tuple[np.ndarray, list]:
+    """``(labels, plans)``: ``mask`` (a small copy of a sheet's drawing) in groups ``gap`` (of its
+    longer side) apart, and the labels of those that are plans; ``plans`` is empty for a sheet of
+    one plan."""
     import cv2
 
     mask = np.asarray(mask, np.uint8)
-    k = max(3, int(SHEET_GAP * max(mask.shape))) | 1
+    k = max(3, int(gap * max(mask.shape))) | 1
     n, labels = cv2.connectedComponents(cv2.dilate(mask, np.ones((k, k), np.uint8)), connectivity=8)
     if n < 3:  # one group or none
         return labels, []

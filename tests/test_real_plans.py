@@ -166,3 +166,13 @@ def test_classical_reads_the_wide_doors_of_a_300_dpi_scan_by_their_swings(data_d
     assert (score.doors.truth, score.rooms.truth) == (11, 13)
     assert score.doors.tp >= 8 and score.doors.fp <= 2, score
     assert score.rooms.tp >= 8, score
+
+
+def test_the_gap_between_floors_drawn_close_on_one_sheet_is_no_space(data_dir, default_pipeline):
+    """R3D train plan 31318404 (a tuning plan for this rule) draws three floors some 20 px apart on a
+    600 px sheet: the strip between them, which the building footprint's gap closing had made one
+    space joined to all three floors through their windows, is outside, and the floors keep their
+    15 spaces."""
+    result = default_pipeline.run(data_dir / "r3d" / "train" / "31318404.jpg")
+    assert result.rooms[146, 200] == 0  # a point in the strip between the first and the second floor
+    assert len(result.map.nodes_of("room")) + len(result.map.nodes_of("corridor")) >= 14

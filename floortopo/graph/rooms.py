@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..raster import border_labels, framed, ridge_width, sheet_groups, shrunk
+from ..raster import FOOTPRINT_GAP, border_labels, framed, ridge_width, sheet_groups, shrunk
 
 
 @dataclass
@@ -111,15 +111,16 @@ def enclosing_footprint(barrier: np.ndarray, radius: int, *, min_inside: float =
 
 
 def sheet_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
-    """:func:`enclosing_footprint` of each building on the sheet (see
-    :func:`~floortopo.raster.sheet_groups`), united: plans drawn side by side
+    """:func:`enclosing_footprint` of each building on the sheet (groups of its drawing
+    :data:`~floortopo.raster.FOOTPRINT_GAP` apart, see :func:`~floortopo.raster.sheet_groups`),
+    united: plans drawn side by side
     would otherwise share one convex hull, whose free space between them grows the closing radius
     until the plans run together. Each building takes the barrier nearer to it than to any other
     (its text, its dimension lines). A sheet of one building gets :func:`enclosing_footprint` itself."""
     import cv2
 
     small = shrunk(barrier, min(1.0, 512 / max(barrier.shape)))
-    groups, buildings = sheet_groups(small)
+    groups, buildings = sheet_groups(small, FOOTPRINT_GAP)
     if not buildings:
         return enclosing_footprint(barrier, radius)
     # the sheet cut into the cells of the points nearest each building
