@@ -90,8 +90,8 @@ def ridge_widths(mask: np.ndarray, quantiles) -> tuple:
 #: does not count)
 SHEET_GAP = 0.04
 SHEET_SHARE = 0.25
-#: ...and the gap that parts buildings for their footprints: floors drawn closer together than
-#: SHEET_GAP (an estate agent's ground and first floor a metre apart) are buildings of their own, or
+#: ...and the gap that parts buildings for their footprints: floors drawn this far apart, closer
+#: than SHEET_GAP (an estate agent's ground and first floor a metre apart), are buildings of their own, or
 #: the gap closing makes the strip between them a space that joins the floors through their windows.
 #: Tuning sets (auto's maps): R3D train room FP 208 -> 201, door FP 274 -> 253 for 1 room and 3 doors
 #: fewer; CVC-FP's training families room FP 133 -> 130, door FP 178 -> 162, one door more; synthetic
