@@ -115,7 +115,8 @@ def sheet_footprint(barrier: np.ndarray, radius: int) -> np.ndarray:
     :data:`~floortopo.raster.FOOTPRINT_GAP` apart, see :func:`~floortopo.raster.sheet_groups`),
     united: plans drawn side by side would otherwise share one convex hull, whose free space
     between them grows the closing radius until the plans run together. Each building takes the
-    barrier nearer to it than to any other (its text, its dimension lines). A sheet of one building gets :func:`enclosing_footprint` itself."""
+    barrier nearer to it than to any other (its text, its dimension lines). A sheet of one
+    building gets :func:`enclosing_footprint` itself."""
     import cv2
 
     small = shrunk(barrier, min(1.0, 512 / max(barrier.shape)))
