@@ -219,8 +219,9 @@ def split_at_names(labels: np.ndarray, regions: list, seeds: dict, *, min_area: 
     the boxes ``(x0, y0, x1, y1)`` of its names (two or more); each pixel goes to the name it is
     cheapest to walk from, steps dearer near walls (:func:`_seeded_basins`), so the parts meet where
     the space narrows between the names, and a part under ``min_area`` px gives up its name (the
-    smallest first: a label by a wall, a fixture's). Updates ``labels`` in place like :func:`split_at_necks`; returns
-    ``(regions, cuts, parts)``, ``parts`` mapping each split space's label to its parts' labels."""
+    smallest first: a label by a wall, a fixture's). Updates ``labels`` in place like
+    :func:`split_at_necks`; returns ``(regions, cuts, parts)``, ``parts`` mapping each split
+    space's label to its parts' labels."""
     def parts(reg, mine, grain):
         x, y = reg.bbox[:2]
         boxes = [tuple(int(round(v)) for v in ((x0 - x) / grain, (y0 - y) / grain, (x1 - x) / grain + 1,

@@ -74,15 +74,10 @@ def name_of(boxes) -> tuple[str | None, str | None, tuple | None]:
     return (number, number, numbers[0].centre) if number else (None, None, None)
 
 
-def name_blocks(boxes) -> list[tuple[str, tuple, float]]:
+def _name_blocks(boxes) -> list[tuple[str, tuple, float]]:
     """``(name, (x0, y0, x1, y1), text height)`` of each separate name among the texts of one space
     (groups of stacked lines, see :func:`_blocks`), the largest first; dimension and area strings
-    and lines of misread figures are no names. :func:`name_of` names a room by the first."""
-    return [b for b in _name_blocks(boxes) if b[0]]
-
-
-def _name_blocks(boxes) -> list[tuple[str, tuple, float]]:
-    """:func:`name_blocks` with a block whose lines are all debris kept, its name ``""``."""
+    are no names, and a block whose lines are all misread figures has the name ``""``."""
     names = _attach_short_numbers([b for b in boxes if text_role(b.text) == "name"],
                                   [b for b in boxes if SHORT_NUMBER.match(b.text)])
     names.sort(key=lambda b: b.bounds[1])
@@ -102,13 +97,13 @@ def _name_blocks(boxes) -> list[tuple[str, tuple, float]]:
 def separate_names(boxes, *, gap: float) -> tuple[list, bool]:
     """The boxes ``(x0, y0, x1, y1)`` of the names among one space's texts that name rooms of their
     own: each a word of three letters or more, unlike the larger names before it, and at least
-    ``gap`` text heights from each of them (see :func:`name_blocks`; a second line OCR reads apart
+    ``gap`` text heights from each of them (see :func:`_name_blocks`; a second line OCR reads apart
     or a name printed twice is no second room). Where the space prints room areas ("12,07 m²"), an
     architect's plan gives each room one: only the name nearest each area figure counts (one area
     printed under "Séjour", "Salon" and "Entrée" is one room with three names). Returns those
     boxes and whether the space prints areas."""
     kept = []
-    for text, bounds, height in name_blocks(boxes):
+    for text, bounds, height in _name_blocks(boxes):  # a block of debris ("") has no such word
         if not re.search(r"[A-Za-z]{3}", text) or any(text.lower() == t.lower() for t, _ in kept):
             continue
         if all(_box_gap(bounds, b) >= gap * height for _, b in kept):
