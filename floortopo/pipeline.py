@@ -113,13 +113,15 @@ class Pipeline:
             spaces = read_spaces(classes, self.config.graph)
         else:
             spaces = replace(spaces, timings=dict.fromkeys(spaces.timings, 0.0))
-        topo = build_map(classes, texts, self.config.graph, spaces=spaces)
+        naming = _without_figures(texts, drawn)  # a dimension's "2160" is no room number
+        topo = build_map(classes, naming, self.config.graph, spaces=spaces)
         timings.update(topo.timings)
         t0 = time.perf_counter()
         more = self._reread_unnamed(drawn, topo.map) if self.config.ocr_reread else []
         merged = merge_texts(texts, more)  # small names the whole-plan pass missed, read again enlarged
         if naming_texts(merged[len(texts):]):  # (merge_texts appends) the map changes only where a name came
-            topo = build_map(classes, merged, self.config.graph, spaces=spaces)
+            naming = _without_figures(merged, drawn)
+            topo = build_map(classes, naming, self.config.graph, spaces=spaces)
         texts = merged  # figures read again count towards the scale all the same
         timings["ocr_reread"] = time.perf_counter() - t0
         mark_stairs(topo.map, drawn)  # treads drawn on the floor: stairs, named or not
@@ -163,3 +165,11 @@ class Pipeline:
             chosen.append((x0, y0, x1, y1))
         return self.ocr.read_regions(rgb, chosen)
 
+
+def _without_figures(texts: list, rgb: np.ndarray) -> list:
+    """``texts`` less the figures of the plan's dimension lines (see
+    :func:`~floortopo.graph.scale.dimension_figures`): they measure the drawing and name no room."""
+    from .graph.scale import dimension_figures
+
+    figures = {id(t) for t in dimension_figures(texts, rgb)}
+    return [t for t in texts if id(t) not in figures]

@@ -536,6 +536,18 @@ def test_name_of_joins_lines_and_skips_dimensions():
     assert name_of([box("4.5 x 3m", 0, 0, 30, 10)]) == (None, None, None)
 
 
+def test_names_in_any_script_name_rooms():
+    """Names printed in Chinese, Japanese, Korean, Cyrillic or Greek are names, as Latin ones are
+    (only marks with no letter of any script are OCR debris); two CJK characters make a word."""
+    for text in ("备勤值班", "厨房", "会議室", "회의실", "Кухня", "Σαλόνι"):
+        assert name_of([box(text, 100, 100, 160, 114)])[0] == text, text
+    assert name_of([box("—·—", 100, 100, 160, 114)]) == (None, None, None)
+    from floortopo.graph.semantic import separate_names
+
+    kept, _ = separate_names([box("厨房", 100, 100, 130, 114), box("客厅", 300, 100, 330, 114)], gap=2.0)
+    assert len(kept) == 2
+
+
 def test_corridor_rules():
     long_thin = Shape(width=50, elongation=12)
     square = Shape(width=150, elongation=1.2)

@@ -297,6 +297,37 @@ def test_dimension_lines_read_where_the_text_box_takes_in_its_line_and_stray_fig
     assert est["lines"] == 4 and abs(est["m_per_px"] - 0.02) <= 0.001 and est["confidence"] >= 0.5, est
 
 
+def test_dimension_figures_are_the_lengths_whose_spans_agree():
+    """Figures over a chain's line between its ticks agree on one scale: they are the plan's
+    dimension figures. A room number over a wall line between two junctions gives a scale that
+    agrees with nothing, and two figures that agree are too few to tell."""
+    import cv2
+
+    from floortopo.graph.scale import dimension_figures
+    from floortopo.ocr import TextBox
+
+    img = np.full((300, 700, 3), 255, np.uint8)
+
+    def chain(labels, x0, step, y):
+        cv2.line(img, (x0, y), (x0 + step * len(labels), y), (0, 0, 0), 1)
+        boxes = []
+        for k, label in enumerate(labels):
+            a, b = x0 + k * step, x0 + (k + 1) * step
+            for x in (a, b):
+                cv2.line(img, (x, y - 6), (x, y + 6), (0, 0, 0), 1)
+            c = (a + b) // 2
+            cv2.putText(img, label, (c - 20, y - 4), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 1)
+            boxes.append(TextBox(label, ((c - 21, y - 17), (c + 21, y - 17), (c + 21, y - 3), (c - 21, y - 3)), 0.9))
+        return boxes
+
+    figures = chain(["2000", "3000", "2000"], 40, 100, 60)  # 0.02 m a pixel (the middle span 100 px: 0.03)
+    figures[1] = chain(["3000"], 400, 150, 60)[0]
+    number = chain(["2504"], 100, 300, 200)[0]  # 300 px between the junctions: 0.0083 m a pixel
+    room = TextBox("2506", ((500, 200), (540, 200), (540, 214), (500, 214)), 0.9)  # on clear paper
+    assert dimension_figures([*figures, number, room], img) == figures
+    assert dimension_figures([figures[0], figures[2], number, room], img) == []
+
+
 def test_a_scale_that_makes_rooms_a_tenth_of_a_square_metre_is_not_plausible():
     """Centimetre figures read as millimetres agree with each other, ten times too small: read as
     centimetres where they were bare whole numbers."""

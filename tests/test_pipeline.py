@@ -158,3 +158,37 @@ def test_the_map_is_built_again_after_the_reread_only_where_it_read_a_name(monke
     assert len(calls) == builds and box in result.texts
     named = [n["name"] for n in result.map.nodes_of("room") if n["name"]]
     assert named == (["Linen"] if reread == "Linen" else [])
+
+
+def test_a_dimension_figure_inside_a_room_names_no_room_but_counts_for_the_scale():
+    """CAD plans print dimension chains across rooms: "1800" over its line between ticks reads like a
+    room number but names nothing (the map's texts keep it, for the scale); a number on clear paper
+    still names its room."""
+    import cv2
+
+    from floortopo.ocr import TextBox
+
+    plan = generate_plan("hospital", seed=41)
+    image = plan.image.copy()
+    figures = []  # a chain of three 60 px spans in room:6 (unnamed, 201 x 222 px): 0.03 m a pixel
+    for a, y in ((860, 330), (920, 330), (860, 380)):
+        cv2.line(image, (a, y), (a + 60, y), (0, 0, 0), 1)
+        for x in (a, a + 60):
+            cv2.line(image, (x, y - 6), (x, y + 6), (0, 0, 0), 1)
+        cv2.putText(image, "1800", (a + 12, y - 4), cv2.FONT_HERSHEY_SIMPLEX, 0.4, (0, 0, 0), 1)
+        figures.append(TextBox("1800", ((a + 11, y - 15), (a + 49, y - 15), (a + 49, y - 3), (a + 11, y - 3)), 0.9))
+    number = TextBox("2504", ((700, 520), (738, 520), (738, 534), (700, 534)), 0.9)  # room:13, clear paper
+
+    class Stub:
+        def read(self, rgb):
+            return [*figures, number]
+
+        def read_regions(self, rgb, boxes, **kwargs):
+            return []
+
+    pipe = Pipeline.from_config(segmenter="classical", ocr="none")
+    pipe.ocr = Stub()
+    result = pipe.run(image)
+    names = [n["name"] for n in result.map.nodes_of("room") + result.map.nodes_of("corridor") if n["name"]]
+    assert names == ["2504"] and all(f in result.texts for f in figures)
+    assert len(result.map.nodes_of("room")) == len(pipe.run(plan.image).map.nodes_of("room"))

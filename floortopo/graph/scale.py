@@ -135,28 +135,53 @@ def scale_from_dimension_lines(texts, rgb: np.ndarray) -> dict | None:
     5 % of one of them, and the confidence grows with that set's size: full where it holds
     half the values (or five), and under one half for two (two figures that agree may have measured
     one wrong line twice; three are needed for a scale the map uses)."""
-    from ..raster import dark_ink
-
-    ink = dark_ink(rgb)
-    values, whole = [], []  # metres per pixel; whether the figure was a bare whole number (read as mm)
-    for t in texts:
-        metres = parse_length(t.text)
-        x0, y0, x1, y1 = t.bounds
-        if metres is None or x1 - x0 <= y1 - y0:
-            continue
-        span = _dimension_span(ink, x0, y0, x1, y1)
-        if span:
-            values.append(metres / span)
-            whole.append(bool(re.fullmatch(r"\s*\d+\s*", t.text)))
+    figures, values = _dimension_readings(texts, rgb)
     if not values:
         return None
-    agreeing = max(([k for k, w in enumerate(values) if abs(w - v) <= 0.05 * v] for v in values), key=len)
+    agreeing = _agreeing(values)
     scale = float(np.median([values[k] for k in agreeing]))
     out = {"m_per_px": round(scale, 6), "source": "dimension-line",
            "confidence": round(min(1.0, len(agreeing) / max(5.0, len(values) / 2)), 3), "lines": len(values)}
-    if all(whole[k] for k in agreeing):
+    if all(re.fullmatch(r"\s*\d+\s*", figures[k].text) for k in agreeing):
         out["figures"] = "mm"  # bare whole numbers: millimetres as CAD prints them, or centimetres
     return out
+
+
+def dimension_figures(texts, rgb: np.ndarray) -> list:
+    """The texts among ``texts`` that are figures of the plan's dimension lines: lengths over a line
+    between two ticks (as :func:`scale_from_dimension_lines` reads them) whose spans agree on one
+    scale, three or more (a room number over a wall line between two junctions gives a scale that
+    agrees with nothing, unless by chance: 1 of some 250 room numbers on 21 synthetic plans). They
+    measure the drawing, so they name no room, though a bare ``2160`` reads like a room number.
+    (The class map does not tell a chain from a wall: networks read one drawn along a wardrobe's
+    front as wall.)"""
+    figures, values = _dimension_readings(texts, rgb)
+    agreeing = _agreeing(values) if values else []
+    return [figures[k] for k in agreeing] if len(agreeing) >= 3 else []
+
+
+def _dimension_readings(texts, rgb: np.ndarray) -> tuple[list, list]:
+    """(the level texts that are a length alone over or under a line between ticks, the metres a
+    pixel each gives)."""
+    from ..raster import dark_ink
+
+    candidates = [t for t in texts if parse_length(t.text) is not None
+                  and t.bounds[2] - t.bounds[0] > t.bounds[3] - t.bounds[1]]
+    if not candidates:
+        return [], []
+    ink = dark_ink(rgb)
+    figures, values = [], []
+    for t in candidates:
+        span = _dimension_span(ink, *t.bounds)
+        if span:
+            figures.append(t)
+            values.append(parse_length(t.text) / span)
+    return figures, values
+
+
+def _agreeing(values: list) -> list:
+    """The indices of the largest set of ``values`` within 5 % of one of them."""
+    return max(([k for k, w in enumerate(values) if abs(w - v) <= 0.05 * v] for v in values), key=len)
 
 
 def checked_scale(fmap, scale: dict | None) -> dict | None:

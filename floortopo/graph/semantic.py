@@ -17,6 +17,9 @@ DIMENSION = re.compile(rf"^\s*(?:{_SIZE}|\(\s*{_SIZE}\s*\))\s*(?:\(\s*{_SIZE}\s*
 AREA = re.compile(rf"^\s*{_NUM}\s*(?:m2|m²|sq\.?\s*ft|sqft|sf|sq\.?\s*m|ft2|ft²)\.?\s*$", re.I)
 ROOM_NUMBER = re.compile(r"^\s*[A-Z]?\d{2,5}[A-Z]?\s*$")
 MEASURE = re.compile(rf"^\s*{_NUM}\s*(?:m|mm|cm)?\s*$")
+#: a word: three letters, or two of a script that writes a word in a character or two (Chinese,
+#: Japanese, Korean: 厨房, 客厅)
+WORD = re.compile(r"[^\W\d_]{3}|[\u3040-\u30ff\u3400-\u4dbf\u4e00-\u9fff\uac00-\ud7af]{2}")
 CORRIDOR_WORDS = re.compile(r"\b(corridor|hall|hallway|passage|walkway|circulation)\b", re.I)
 
 
@@ -86,7 +89,7 @@ def _name_blocks(boxes) -> list[tuple[str, tuple, float]]:
         lines = [w for w in (clean_words(b.text) for b in block) if w]
         # a stacked line joins the name only if it has a word in it ("Station"), not misread figures ("39 55gt")
         lines = [w for w in lines if len(lines) == 1 or sum(c.isalpha() for c in w) >= 3
-                 or re.fullmatch(r"[A-Za-z]{1,2}", w) or SHORT_NUMBER.match(w)]
+                 or re.fullmatch(r"[^\W\d_]{1,2}", w) or SHORT_NUMBER.match(w)]
         xs = [v for b in block for v in (b.bounds[0], b.bounds[2])]
         ys = [v for b in block for v in (b.bounds[1], b.bounds[3])]
         height = min(min(b.bounds[3] - b.bounds[1], b.bounds[2] - b.bounds[0]) for b in block)
@@ -104,7 +107,7 @@ def separate_names(boxes, *, gap: float) -> tuple[list, bool]:
     boxes and whether the space prints areas."""
     kept = []
     for text, bounds, height in _name_blocks(boxes):  # a block of debris ("") has no such word
-        if not re.search(r"[A-Za-z]{3}", text) or any(text.lower() == t.lower() for t, _ in kept):
+        if not WORD.search(text) or any(text.lower() == t.lower() for t, _ in kept):
             continue
         if all(_box_gap(bounds, b) >= gap * height for _, b in kept):
             kept.append((text, bounds))
@@ -152,7 +155,7 @@ def _attach_short_numbers(names: list, short: list) -> list:
 
 
 SHORT_NUMBER = re.compile(r"^\s*\d{1,2}[A-Za-z]?\s*$")
-_JUNK = re.compile(r"^[^A-Za-z]*$")
+_JUNK = re.compile(r"^[\W\d_]*$")  # no letter of any script
 _UNITS = {"m2", "m²", "sqft", "sq", "ft", "ft2", "m"}
 
 
