@@ -113,14 +113,14 @@ class Pipeline:
             spaces = read_spaces(classes, self.config.graph)
         else:
             spaces = replace(spaces, timings=dict.fromkeys(spaces.timings, 0.0))
-        naming = _without_figures(texts, drawn)  # a dimension's "2160" is no room number
+        naming = _naming_texts(texts, drawn)  # a dimension's "2160" is no room number
         topo = build_map(classes, naming, self.config.graph, spaces=spaces)
         timings.update(topo.timings)
         t0 = time.perf_counter()
         more = self._reread_unnamed(drawn, topo.map) if self.config.ocr_reread else []
         merged = merge_texts(texts, more)  # small names the whole-plan pass missed, read again enlarged
         if naming_texts(merged[len(texts):]):  # (merge_texts appends) the map changes only where a name came
-            naming = _without_figures(merged, drawn)
+            naming = _naming_texts(merged, drawn)
             topo = build_map(classes, naming, self.config.graph, spaces=spaces)
         texts = merged  # figures read again count towards the scale all the same
         timings["ocr_reread"] = time.perf_counter() - t0
@@ -166,10 +166,12 @@ class Pipeline:
         return self.ocr.read_regions(rgb, chosen)
 
 
-def _without_figures(texts: list, rgb: np.ndarray) -> list:
-    """``texts`` less the figures of the plan's dimension lines (see
-    :func:`~floortopo.graph.scale.dimension_figures`): they measure the drawing and name no room."""
+def _naming_texts(texts: list, rgb: np.ndarray) -> list:
+    """``texts`` less those that name no room though they read like names: the figures of the plan's
+    dimension lines (:func:`~floortopo.graph.scale.dimension_figures`) and characters of a script
+    the plan does not print in (:func:`~floortopo.graph.semantic.stray_script`)."""
     from .graph.scale import dimension_figures
+    from .graph.semantic import stray_script
 
-    figures = {id(t) for t in dimension_figures(texts, rgb)}
-    return [t for t in texts if id(t) not in figures]
+    dropped = {id(t) for t in dimension_figures(texts, rgb) + stray_script(texts)}
+    return [t for t in texts if id(t) not in dropped]

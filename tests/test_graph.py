@@ -548,6 +548,17 @@ def test_names_in_any_script_name_rooms():
     assert len(kept) == 2
 
 
+def test_cjk_characters_on_a_plan_printed_in_latin_letters_are_stray():
+    """OCR's Chinese model reads hatching as 米米 on an English plan: no name there; on a plan that
+    prints CJK names beside Latin door codes, the CJK names stand."""
+    from floortopo.graph.semantic import stray_script
+
+    english = [box(t, 0, 0, 40, 10) for t in ("Kitchen", "Bedroom 2", "Living Room", "米米", "Bath")]
+    assert [t.text for t in stray_script(english)] == ["米米"]
+    chinese = [box(t, 0, 0, 40, 10) for t in ("备勤值班", "备勤值班", "烟道", "KD2", "M1021", "C1818", "KD2x2")]
+    assert stray_script(chinese) == []
+
+
 def test_corridor_rules():
     long_thin = Shape(width=50, elongation=12)
     square = Shape(width=150, elongation=1.2)

@@ -163,7 +163,7 @@ def test_the_map_is_built_again_after_the_reread_only_where_it_read_a_name(monke
 def test_a_dimension_figure_inside_a_room_names_no_room_but_counts_for_the_scale():
     """CAD plans print dimension chains across rooms: "1800" over its line between ticks reads like a
     room number but names nothing (the map's texts keep it, for the scale); a number on clear paper
-    still names its room."""
+    still names its room; CJK characters OCR reads on a plan that prints Latin letters name none."""
     import cv2
 
     from floortopo.ocr import TextBox
@@ -178,10 +178,12 @@ def test_a_dimension_figure_inside_a_room_names_no_room_but_counts_for_the_scale
         cv2.putText(image, "1800", (a + 12, y - 4), cv2.FONT_HERSHEY_SIMPLEX, 0.4, (0, 0, 0), 1)
         figures.append(TextBox("1800", ((a + 11, y - 15), (a + 49, y - 15), (a + 49, y - 3), (a + 11, y - 3)), 0.9))
     number = TextBox("2504", ((700, 520), (738, 520), (738, 534), (700, 534)), 0.9)  # room:13, clear paper
+    hatch = TextBox("米米", ((890, 528), (916, 528), (916, 542), (890, 542)), 0.9)  # room:14: OCR's misreading
+    name = TextBox("Waiting Room", ((880, 726), (968, 726), (968, 740), (880, 740)), 0.9)  # room:21
 
     class Stub:
         def read(self, rgb):
-            return [*figures, number]
+            return [*figures, number, hatch, name]
 
         def read_regions(self, rgb, boxes, **kwargs):
             return []
@@ -190,5 +192,5 @@ def test_a_dimension_figure_inside_a_room_names_no_room_but_counts_for_the_scale
     pipe.ocr = Stub()
     result = pipe.run(image)
     names = [n["name"] for n in result.map.nodes_of("room") + result.map.nodes_of("corridor") if n["name"]]
-    assert names == ["2504"] and all(f in result.texts for f in figures)
+    assert sorted(names) == ["2504", "Waiting Room"] and all(f in result.texts for f in figures)
     assert len(result.map.nodes_of("room")) == len(pipe.run(plan.image).map.nodes_of("room"))

@@ -17,9 +17,12 @@ DIMENSION = re.compile(rf"^\s*(?:{_SIZE}|\(\s*{_SIZE}\s*\))\s*(?:\(\s*{_SIZE}\s*
 AREA = re.compile(rf"^\s*{_NUM}\s*(?:m2|m²|sq\.?\s*ft|sqft|sf|sq\.?\s*m|ft2|ft²)\.?\s*$", re.I)
 ROOM_NUMBER = re.compile(r"^\s*[A-Z]?\d{2,5}[A-Z]?\s*$")
 MEASURE = re.compile(rf"^\s*{_NUM}\s*(?:m|mm|cm)?\s*$")
+_CJK = "\u3040-\u30ff\u3400-\u4dbf\u4e00-\u9fff\uac00-\ud7af"  # kana, CJK ideographs, Hangul
 #: a word: three letters, or two of a script that writes a word in a character or two (Chinese,
 #: Japanese, Korean: 厨房, 客厅)
-WORD = re.compile(r"[^\W\d_]{3}|[\u3040-\u30ff\u3400-\u4dbf\u4e00-\u9fff\uac00-\ud7af]{2}")
+WORD = re.compile(rf"[^\W\d_]{{3}}|[{_CJK}]{{2}}")
+#: a plan prints in CJK script where its CJK characters are at least this share of its Latin letters
+CJK_SHARE = 0.25
 CORRIDOR_WORDS = re.compile(r"\b(corridor|hall|hallway|passage|walkway|circulation)\b", re.I)
 
 
@@ -42,6 +45,17 @@ def text_role(text: str) -> str:
     if sum(c.isalpha() for c in text) < 2:
         return "junk"  # a stray mark, arrow or furniture read as text
     return "name"
+
+
+def stray_script(texts) -> list:
+    """The texts among ``texts`` in CJK script on a plan that prints Latin letters (CJK characters
+    under :data:`CJK_SHARE` of its Latin ones): OCR's Chinese model reads hatching and fixtures as
+    characters (米米, レフ), which would name rooms."""
+    cjk = [len(re.findall(f"[{_CJK}]", t.text)) for t in texts]
+    latin = sum(len(re.findall("[A-Za-z]", t.text)) for t in texts)
+    if sum(cjk) >= CJK_SHARE * latin:
+        return []
+    return [t for t, n in zip(texts, cjk) if n]
 
 
 def room_texts(texts, rooms: np.ndarray, *, search: int = 4) -> dict:
