@@ -15,7 +15,8 @@ Seeds: test seed 777 is never used for tuning or training (classical was tuned o
 networks trained on seed 1000).
 
 Results are kept per segmenter in benchmarks/results/topology.json (a run replaces only the
-segmenters it ran), and benchmarks/results/topology.md is written from all of them. ``--ocr-cache``
+segmenters it ran, and with ``--sets`` only those sets' rows of them), and
+benchmarks/results/topology.md is written from all of them. ``--ocr-cache``
 keeps each plan's whole-plan OCR texts on disk, so comparing segmenters reads every plan once.
 """
 
@@ -163,6 +164,8 @@ def render(raw: dict) -> str:
               *header, *(line for _, line in rows)]
     for name, sets in raw.items():
         lines += ["", f"## `{name}`", "", f"Command: `{sets['command']}`"]
+        if "rerun" in sets:
+            lines += ["", f"Rows rerun since: `{sets['rerun']}`"]
         for kind, d in sets.items():
             if kind in SET_NAMES and TopologyScore.from_dict(d).rooms.truth:
                 lines += ["", f"### {SET_NAMES[kind]}: {d['plans']} plans ({held_out(name, kind)})", "",
@@ -182,6 +185,8 @@ def main() -> None:
     ap.add_argument("--ocr", default="rapidocr")
     ap.add_argument("--ocr-cache", help="folder for cached whole-plan OCR texts")
     ap.add_argument("--data", default=str(DATA))
+    ap.add_argument("--sets", help="comma-separated set names to run (e.g. cvc-val): only their rows are "
+                                   "replaced, each segmenter's other rows kept")
     args = ap.parse_args()
     data = Path(args.data)
     weights = dict(w.split("=", 1) for w in args.weights.split(",") if w)
@@ -191,6 +196,9 @@ def main() -> None:
     sets += [(f"varied-{f}", args.families) for f in WALL_FAMILIES]
     if args.real and data.is_dir():
         sets += [("r3d", 1), ("cvc-val", 1), ("simp-lab", 1)]
+    if args.sets:
+        sets = [(kind, n) for kind, n in sets if kind in args.sets.split(",")]
+    old = json.loads(json_path.read_text()) if json_path.is_file() else {}
     for name in args.segmenters.split(","):
         params = {"weights": weights[name]} if name in weights else {}
         pipe = Pipeline.from_config(segmenter=name, ocr=args.ocr, segmenter_params=params)
@@ -199,6 +207,8 @@ def main() -> None:
         command = (f"python benchmarks/topology.py --segmenters {name} --n {args.n} --residential {args.residential} "
                    f"--families {args.families} --ocr {args.ocr}" + ("" if args.real else " --no-real"))
         result = {"command": command}
+        if args.sets:  # the segmenter's other rows stay as their run made them
+            result = {**old.get(name, result), "rerun": f"{command} --sets {args.sets}"}
         for kind, n in sets:
             if n:
                 result[kind] = run_set(pipe, kind, n, data)

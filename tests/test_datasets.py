@@ -88,6 +88,23 @@ def test_cvcfp_doors_are_wall_gaps_between_rooms(data_dir):
     assert len(doors) >= 6 and all(len(d["rooms"]) == 2 for d in doors)
 
 
+def test_cvcfp_separations_are_passages_in_the_truth_map(data_dir):
+    """CVC-FP plan 6 draws 8 doors and labels 4 ``Separation`` boundaries where no wall is drawn (a
+    kitchen open to the living room): door class in the mask, but in the truth map openings of type
+    "passage" between two rooms, as maps make them, so Table III's doors are the drawn ones."""
+    from floortopo.classes import DOOR
+    from floortopo.datasets import CVCFP
+    from floortopo.datasets.cvcfp import parse_polygons, rasterise
+
+    ds = CVCFP(data_dir / "cvc-fp")
+    s = ds[ds.ids.index("6")]
+    passages = [o for o in s.map.nodes_of("opening") if o.get("type") == "passage"]
+    assert len(s.map.nodes_of("door")) == 8 and len(passages) == 4
+    assert all(len(o["rooms"]) == 2 for o in passages)
+    mask, _, where = rasterise(parse_polygons(ds._files("6")[1]), s.image.shape[:2], with_passages=True)
+    assert where.any() and (mask[where] == DOOR).all() and np.array_equal(mask, s.mask)
+
+
 def test_cvcfp_door_gap_of_a_drawn_sector():
     """A wall with a 40 px gap and a quarter-circle sector hinged at one jamb: the gap, no more."""
     from floortopo.datasets.cvcfp import door_gap
@@ -127,7 +144,7 @@ def test_cvcfp_door_gap_in_a_wall_thicker_than_the_limit():
 def test_cvcfp_every_door_of_a_plan_with_hairline_jambs_has_its_gap(data_dir):
     """CVC-FP IIa_SL0801: four of its 13 door sectors stand between a wall end and the side of a
     wall, where closing finds no gap; read off the sector's edge, each has one, and the truth map
-    has 12 doors (9 before: rooms joined by an unlabelled gap)."""
+    has 11 doors and a passage (8 and the passage before: rooms joined by an unlabelled gap)."""
     import cv2
 
     from floortopo.datasets import CVCFP
@@ -144,7 +161,8 @@ def test_cvcfp_every_door_of_a_plan_with_hairline_jambs_has_its_gap(data_dir):
     thickness = ridge_width(barrier == 1)
     gaps = [int(door_gap(barrier > 0, pts, thickness=thickness).sum()) for cls, pts in polygons if cls == "Door"]
     assert len(gaps) == 13 and min(gaps) > 5 * thickness ** 2, gaps
-    assert len(ds[ds.ids.index("IIa_SL0801")].map.nodes_of("door")) == 12
+    fmap = ds[ds.ids.index("IIa_SL0801")].map  # and its one Separation a passage
+    assert len(fmap.nodes_of("door")) == 11 and [o["type"] for o in fmap.nodes_of("opening")].count("passage") == 1
 
 
 def test_cvcfp_rooms_grow_to_their_walls():

@@ -5,7 +5,9 @@ the wall gap, so each door becomes the gap between the wall (and window) polygon
 the wall lines closed along rows and along columns over the sector's size, kept where they touch
 the sector. Rooms are the ``Room`` polygons less walls and openings. A ``Separation`` (a boundary
 between two rooms with no wall: a kitchen open to the living room) is an opening, the paper's
-class for a way through that is not a door: the two rooms stay two rooms, joined.
+class for a way through that is not a door: the two rooms stay two rooms, joined (door class in the
+mask, as the networks learn openings; an opening of type "passage" in the truth map, as maps make
+them, so Table III's doors are the doors the plan draws).
 
 Splits are by drawing style (the id's family: ``Ia``, ``IIb``, ``image0``, ...), so a validation set
 is a style the training set did not see; ``split="all"`` takes every plan listed in ``plans.txt``.
@@ -82,12 +84,13 @@ class CVCFP(PlanDataset):
         sid = self.ids[index]
         image_path, svg = self._files(sid)
         image = load_image(image_path)
-        mask, rooms = rasterise(parse_polygons(svg), image.shape[:2])
+        mask, rooms, passages = rasterise(parse_polygons(svg), image.shape[:2], with_passages=True)
         room_types = (rooms > 0).astype(np.uint8)
         sample = Sample(sid, image, mask, room_types, rooms, TYPE_NAMES, None, self.name)
         if not self.with_maps:
             return sample
-        return Sample(sid, image, mask, room_types, rooms, TYPE_NAMES, truth_map_from_labels(sample), self.name)
+        fmap = truth_map_from_labels(sample, passages=passages)
+        return Sample(sid, image, mask, room_types, rooms, TYPE_NAMES, fmap, self.name)
 
 
 def parse_polygons(path: Path) -> list[tuple[str, np.ndarray]]:
@@ -109,8 +112,10 @@ def parse_polygons(path: Path) -> list[tuple[str, np.ndarray]]:
     return out
 
 
-def rasterise(polygons, shape) -> tuple[np.ndarray, np.ndarray]:
-    """(class mask, room instance labels) from CVC-FP polygons on an image of ``shape``."""
+def rasterise(polygons, shape, *, with_passages: bool = False) -> tuple:
+    """(class mask, room instance labels) from CVC-FP polygons on an image of ``shape``, and with
+    ``with_passages`` the (H, W) bool mask of the ``Separation`` openings (door class in the mask,
+    passages in a truth map: no door is drawn there)."""
     import cv2
 
     mask = np.zeros(shape, np.uint8)
@@ -130,16 +135,19 @@ def rasterise(polygons, shape) -> tuple[np.ndarray, np.ndarray]:
             cv2.fillPoly(rooms, p, int(rooms.max()) + 1)
     from ..raster import ridge_width
 
+    passages = np.zeros(shape, bool)
     for p in separations:  # where no wall is drawn
         sep = np.zeros(shape, np.uint8)
         cv2.fillPoly(sep, p, 1)
-        mask[(sep > 0) & (mask == 0)] = DOOR
+        passages |= (sep > 0) & (mask == 0)
+    mask[passages] = DOOR
     thickness = ridge_width(mask == WALL) or 1.0
     for sector in doors:
         gap = door_gap(mask > 0, sector, thickness=thickness)
         mask[gap] = DOOR
     rooms[mask > 0] = 0
-    return mask, grow_rooms(rooms, mask == 0, reach=1.5 * thickness)
+    rooms = grow_rooms(rooms, mask == 0, reach=1.5 * thickness)
+    return (mask, rooms, passages & (mask == DOOR)) if with_passages else (mask, rooms)
 
 
 def grow_rooms(rooms: np.ndarray, free: np.ndarray, *, reach: float) -> np.ndarray:
