@@ -58,7 +58,7 @@ TUNED_ON = {
     "auto": ("hospital", "residential", *(f"varied-{f}" for f in WALL_FAMILIES)),
 }
 SET_NAMES = {"hospital": "synthetic hospital plans (preset)", "residential": "synthetic residential plans (preset)",
-             "r3d": "R3D test (rooms and doors only)", "cvc-val": "CVC-FP validation families (IIb, Ic)",
+             "r3d": "R3D test (rooms and doors only)", "cvc-val": "CVC-FP validation families (IIb, Ic; doors are the drawn ones, its Separations passages, since 2026-12-25)",
              "simp-lab": "SIMP lab floor, occupancy map (real)",
              **{f"varied-{f}": f"varied style, {f} walls" for f in WALL_FAMILIES}}
 
