@@ -155,7 +155,8 @@ def test_a_scan_drawn_in_light_grey_keeps_its_rooms_apart(data_dir, default_pipe
 def test_classical_reads_the_wide_doors_of_a_300_dpi_scan_by_their_swings(data_dir):
     """CVC-FP IIa_AP3301 (a training plan, tuned on): its doors are some 81 px wide, wider than the
     80 px plain gap classical bridges, each drawn with its leaf and swing arc. Read by their arcs,
-    9 of its 11 doors and 9 of its 13 rooms are found (2 and 2 before), hardly a door invented."""
+    7 of its 9 doors (its 2 Separations are passages in the truth) and 9 of its 13 rooms are found
+    (2 and 2 before), hardly a door invented."""
     from floortopo.datasets import CVCFP
     from floortopo.evaluate import corridors_as_rooms, score_maps
 
@@ -163,8 +164,8 @@ def test_classical_reads_the_wide_doors_of_a_300_dpi_scan_by_their_swings(data_d
     sample = plans[plans.ids.index("IIa_AP3301")]
     result = Pipeline.from_config(segmenter="classical", ocr="none").run(sample.image)
     score = score_maps(corridors_as_rooms(result.map), sample.map)
-    assert (score.doors.truth, score.rooms.truth) == (11, 13)
-    assert score.doors.tp >= 8 and score.doors.fp <= 2, score
+    assert (score.doors.truth, score.rooms.truth) == (9, 13)
+    assert score.doors.tp >= 7 and score.doors.fp <= 2, score
     assert score.rooms.tp >= 8, score
 
 
