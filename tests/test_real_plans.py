@@ -177,3 +177,12 @@ def test_the_gap_between_floors_drawn_close_on_one_sheet_is_no_space(data_dir, d
     result = default_pipeline.run(data_dir / "r3d" / "train" / "31318404.jpg")
     assert result.rooms[146, 200] == 0  # a point in the strip between the first and the second floor
     assert len(result.map.nodes_of("room")) + len(result.map.nodes_of("corridor")) >= 14
+
+
+def test_a_chinese_cad_plan_names_its_rooms_in_chinese_not_by_its_dimension_figures(data_dir):
+    """FloorPlanCAD 0000-0002 (a hotel wing in CAD layer colours; auto keeps classical's map of it, so
+    classical here): its two whole rooms print 备勤值班 and a dimension chain whose "2160" ran across
+    them; the CJK names were dropped as debris and the figure named both rooms."""
+    result = Pipeline.from_config(segmenter="classical").run(data_dir / "real-dev" / "floorplancad" / "0000-0002-1.png")
+    names = [n["name"] for n in result.map.nodes_of("room") + result.map.nodes_of("corridor") if n["name"]]
+    assert names.count("备勤值班") == 2 and "2160" not in names, names
