@@ -113,12 +113,12 @@ def _name_blocks(boxes) -> list[tuple[str, tuple, float]]:
 
 def separate_names(boxes, *, gap: float) -> tuple[list, bool]:
     """The boxes ``(x0, y0, x1, y1)`` of the names among one space's texts that name rooms of their
-    own: each a word of three letters or more, unlike the larger names before it, and at least
-    ``gap`` text heights from each of them (see :func:`_name_blocks`; a second line OCR reads apart
-    or a name printed twice is no second room). Where the space prints room areas ("12,07 m²"), an
-    architect's plan gives each room one: only the name nearest each area figure counts (one area
-    printed under "Séjour", "Salon" and "Entrée" is one room with three names). Returns those
-    boxes and whether the space prints areas."""
+    own: each holding a :data:`WORD` (three letters, or two CJK characters), unlike the larger names
+    before it, and at least ``gap`` text heights from each of them (see :func:`_name_blocks`; a
+    second line OCR reads apart or a name printed twice is no second room). Where the space prints
+    room areas ("12,07 m²"), an architect's plan gives each room one: only the name nearest each
+    area figure counts (one area printed under "Séjour", "Salon" and "Entrée" is one room with three
+    names). Returns those boxes and whether the space prints areas."""
     kept = []
     for text, bounds, height in _name_blocks(boxes):  # a block of debris ("") has no such word
         if not WORD.search(text) or any(text.lower() == t.lower() for t, _ in kept):
