@@ -101,7 +101,7 @@ def test_cvcfp_separations_are_passages_in_the_truth_map(data_dir):
     passages = [o for o in s.map.nodes_of("opening") if o.get("type") == "passage"]
     assert len(s.map.nodes_of("door")) == 8 and len(passages) == 4
     assert all(len(o["rooms"]) == 2 for o in passages)
-    mask, _, where = rasterise(parse_polygons(ds._files("6")[1]), s.image.shape[:2], with_passages=True)
+    mask, _, where = rasterise(parse_polygons(ds._files("6")[1]), s.image.shape[:2])
     assert where.any() and (mask[where] == DOOR).all() and np.array_equal(mask, s.mask)
 
 

@@ -84,7 +84,7 @@ class CVCFP(PlanDataset):
         sid = self.ids[index]
         image_path, svg = self._files(sid)
         image = load_image(image_path)
-        mask, rooms, passages = rasterise(parse_polygons(svg), image.shape[:2], with_passages=True)
+        mask, rooms, passages = rasterise(parse_polygons(svg), image.shape[:2])
         room_types = (rooms > 0).astype(np.uint8)
         sample = Sample(sid, image, mask, room_types, rooms, TYPE_NAMES, None, self.name)
         if not self.with_maps:
@@ -112,10 +112,10 @@ def parse_polygons(path: Path) -> list[tuple[str, np.ndarray]]:
     return out
 
 
-def rasterise(polygons, shape, *, with_passages: bool = False) -> tuple:
-    """(class mask, room instance labels) from CVC-FP polygons on an image of ``shape``, and with
-    ``with_passages`` the (H, W) bool mask of the ``Separation`` openings (door class in the mask,
-    passages in a truth map: no door is drawn there)."""
+def rasterise(polygons, shape) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(class mask, room instance labels, the (H, W) bool mask of the ``Separation`` openings) from
+    CVC-FP polygons on an image of ``shape`` (a Separation is door class in the mask, a passage in a
+    truth map: no door is drawn there)."""
     import cv2
 
     mask = np.zeros(shape, np.uint8)
@@ -146,8 +146,7 @@ def rasterise(polygons, shape, *, with_passages: bool = False) -> tuple:
         gap = door_gap(mask > 0, sector, thickness=thickness)
         mask[gap] = DOOR
     rooms[mask > 0] = 0
-    rooms = grow_rooms(rooms, mask == 0, reach=1.5 * thickness)
-    return (mask, rooms, passages & (mask == DOOR)) if with_passages else (mask, rooms)
+    return mask, grow_rooms(rooms, mask == 0, reach=1.5 * thickness), passages
 
 
 def grow_rooms(rooms: np.ndarray, free: np.ndarray, *, reach: float) -> np.ndarray:

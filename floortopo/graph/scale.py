@@ -165,17 +165,17 @@ def _dimension_readings(texts, rgb: np.ndarray) -> tuple[list, list]:
     pixel each gives)."""
     from ..raster import dark_ink
 
-    candidates = [t for t in texts if parse_length(t.text) is not None
-                  and t.bounds[2] - t.bounds[0] > t.bounds[3] - t.bounds[1]]
-    if not candidates:
-        return [], []
-    ink = dark_ink(rgb)
-    figures, values = [], []
-    for t in candidates:
-        span = _dimension_span(ink, *t.bounds)
+    ink, figures, values = None, [], []
+    for t in texts:
+        metres = parse_length(t.text)
+        x0, y0, x1, y1 = t.bounds
+        if metres is None or x1 - x0 <= y1 - y0:
+            continue
+        ink = dark_ink(rgb) if ink is None else ink  # only for plans that print a length
+        span = _dimension_span(ink, x0, y0, x1, y1)
         if span:
             figures.append(t)
-            values.append(parse_length(t.text) / span)
+            values.append(metres / span)
     return figures, values
 
 
