@@ -62,6 +62,34 @@ def test_duplicates_from_overlapping_tiles_are_dropped():
     assert _drop_duplicates([b, a, c]) == [a, c]
 
 
+class WordReader(OcrBackend):
+    """Reads the black bar on a tile as "SEJOUR" where the tile shows all of it, else as the
+    letters it shows of it, each read surer than the whole word (as RapidOCR reads "UR")."""
+
+    def _read(self, rgb):
+        ys, xs = np.nonzero(rgb[:, :, 0] < 128)
+        if not len(xs):
+            return []
+        x0, x1, y0, y1 = xs.min(), xs.max() + 1, ys.min(), ys.max() + 1
+        whole = 0 < x0 and x1 < rgb.shape[1]
+        shown = "SEJOUR" if whole else ("SEJOUR"[-max(1, round(6 * (x1 - x0) / 120)):] if x0 == 0 else
+                                        "SEJOUR"[:max(1, round(6 * (x1 - x0) / 120))])
+        return [TextBox(shown, ((x0, y0), (x1, y0), (x1, y1), (x0, y1)), 0.9 if whole else 0.99)]
+
+
+def test_a_word_a_tile_edge_cuts_yields_to_the_whole_word_from_the_next_tile():
+    """Tiles 0-130 and 110-240 (overlap 20): the word (118-232) is whole only in the second; the
+    first cuts it at 130 ("S"). Text also whole in both tiles is kept once."""
+    plan = np.full((60, 240, 3), 255, np.uint8)
+    plan[20:40, 118:232] = 0
+    reader = WordReader(tile=130, overlap=20)
+    assert [b.text for b in reader.read(plan)] == ["SEJOUR"]
+    from floortopo.ocr.base import _at_edge
+
+    assert _at_edge((0, 5, 30, 25), 130, 60, (True, False, False, False))  # at an inner left edge
+    assert not _at_edge((0, 5, 30, 25), 130, 60, (False, False, True, False))  # at the plan's own edge
+
+
 def test_tesseract_missing_binary_says_how_to_install():
     with pytest.raises(MissingDependencyError, match="apt-get install tesseract-ocr"):
         create_ocr("tesseract", binary="no-such-tesseract-binary").read(rendered("x"))

@@ -182,7 +182,22 @@ def test_the_gap_between_floors_drawn_close_on_one_sheet_is_no_space(data_dir, d
 def test_a_chinese_cad_plan_names_its_rooms_in_chinese_not_by_its_dimension_figures(data_dir):
     """FloorPlanCAD 0000-0002 (a hotel wing in CAD layer colours; auto keeps classical's map of it, so
     classical here): its two whole rooms print 备勤值班 and a dimension chain whose "2160" ran across
-    them; the CJK names were dropped as debris and the figure named both rooms."""
+    them; the CJK names were dropped as debris and the figure named both rooms. Nor do they take
+    "M0921", the code printed on each of the plan's three bathroom doors, as their number."""
     result = Pipeline.from_config(segmenter="classical").run(data_dir / "real-dev" / "floorplancad" / "0000-0002-1.png")
-    names = [n["name"] for n in result.map.nodes_of("room") + result.map.nodes_of("corridor") if n["name"]]
+    spaces = result.map.nodes_of("room") + result.map.nodes_of("corridor")
+    names = [n["name"] for n in spaces if n["name"]]
     assert names.count("备勤值班") == 2 and "2160" not in names, names
+    assert not any(n.get("number") for n in spaces), [n.get("number") for n in spaces]
+
+
+def test_a_label_a_tile_edge_cuts_is_read_whole_from_the_next_tile(data_dir):
+    """CVC-FP Ib_CT0601 (a training plan): a crop round SEJOUR and its area, read in two tiles
+    whose shared edge cuts the label. RapidOCR reads the cut fragment ("m²", "UR") surer than the
+    whole text, which the duplicate check then dropped; whole boxes now win over cut ones."""
+    from floortopo.datasets import CVCFP
+    from floortopo.ocr import create_ocr
+
+    plans = CVCFP(data_dir / "cvc-fp", split="train", with_maps=False)
+    crop = plans[plans.ids.index("Ib_CT0601_sommaire")].image[1800:1940, 1000:1400]
+    assert [b.text for b in create_ocr("rapidocr", tile=260, overlap=120).read(crop)] == ["SEJOUR", "31,48 m²"]

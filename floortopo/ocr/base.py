@@ -62,16 +62,18 @@ class OcrBackend:
 
         rgb = load_image(image)
         h, w = rgb.shape[:2]
-        boxes = []
+        boxes, cut = [], []
         # tiles of one size spread evenly: a thin leftover strip would be stretched by the detector
         for y0, th in tile_spans(h, self.tile, self.overlap):
             for x0, tw in tile_spans(w, self.tile, self.overlap):
                 tile = rgb[y0:y0 + th, x0:x0 + tw]
+                inner = (x0 > 0, y0 > 0, x0 + tw < w, y0 + th < h)  # tile edges another tile reads past
                 for b in self._read(np.ascontiguousarray(tile)):
                     if b.score >= self.min_score and b.text.strip():
+                        cut.append(_at_edge(b.bounds, tw, th, inner))
                         quad = tuple((float(x) + x0, float(y) + y0) for x, y in b.quad)
                         boxes.append(TextBox(b.text.strip(), quad, b.score))
-        return _drop_duplicates(boxes)
+        return _drop_duplicates(boxes, cut)
 
     def _read(self, rgb: np.ndarray) -> list[TextBox]:
         raise NotImplementedError
@@ -155,13 +157,25 @@ def merge_texts(first: list, more: list) -> list:
     return first + [b for b in more if not any(same(b, k) for k in first)]
 
 
-def _drop_duplicates(boxes: list[TextBox]) -> list[TextBox]:
-    """The same text read in two overlapping tiles: keep the higher-scoring box."""
+def _drop_duplicates(boxes: list[TextBox], cut: list[bool] | None = None) -> list[TextBox]:
+    """The same text read in two overlapping tiles: keep the higher-scoring box, but a box that
+    ``cut`` says a tile's edge cuts off only where no whole one lies over it (the fragment "UR" of
+    "SEJOUR" is often read surer than the word)."""
+    cut = cut or [False] * len(boxes)
     kept: list[TextBox] = []
-    for b in sorted(boxes, key=lambda b: -b.score):
+    for b, _ in sorted(zip(boxes, cut), key=lambda bc: (bc[1], -bc[0].score)):
         if not any(_overlap(b.bounds, k.bounds) > 0.5 for k in kept):
             kept.append(b)
     return kept
+
+
+def _at_edge(bounds, width: int, height: int, inner: tuple) -> bool:
+    """Whether a box found in a tile ``width`` x ``height`` touches one of its edges that ``inner``
+    (left, top, right, bottom) says lies inside the plan: the text may run on past it."""
+    x0, y0, x1, y1 = bounds
+    near = max(2.0, 0.2 * min(x1 - x0, y1 - y0))
+    return (inner[0] and x0 <= near) or (inner[1] and y0 <= near) or \
+        (inner[2] and x1 >= width - near) or (inner[3] and y1 >= height - near)
 
 
 def _overlap(a, b) -> float:
