@@ -168,10 +168,11 @@ class Pipeline:
 
 def _naming_texts(texts: list, rgb: np.ndarray) -> list:
     """``texts`` less those that name no room though they read like names: the figures of the plan's
-    dimension lines (:func:`~floortopo.graph.scale.dimension_figures`) and characters of a script
-    the plan does not print in (:func:`~floortopo.graph.semantic.stray_script`)."""
+    dimension lines (:func:`~floortopo.graph.scale.dimension_figures`), characters of a script
+    the plan does not print in (:func:`~floortopo.graph.semantic.stray_script`) and numbers printed
+    over and over (:func:`~floortopo.graph.semantic.repeated_numbers`: door and window codes)."""
     from .graph.scale import dimension_figures
-    from .graph.semantic import stray_script
+    from .graph.semantic import repeated_numbers, stray_script
 
-    dropped = {id(t) for t in dimension_figures(texts, rgb) + stray_script(texts)}
+    dropped = {id(t) for t in dimension_figures(texts, rgb) + stray_script(texts) + repeated_numbers(texts)}
     return [t for t in texts if id(t) not in dropped]

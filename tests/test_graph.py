@@ -559,6 +559,16 @@ def test_cjk_characters_on_a_plan_printed_in_latin_letters_are_stray():
     assert stray_script(chinese) == []
 
 
+def test_numbers_printed_three_times_or_more_number_no_room():
+    """Door and window type codes (M0921 on every such door) and door widths repeat over a plan;
+    a room's number is its own, so a number printed once or twice stands."""
+    from floortopo.graph.semantic import repeated_numbers
+
+    texts = [box(t, 0, 0, 40, 10) for t in ("M0921", "M0921", "M0921", "2504A", "2504A", "C1818", "80", "80", "80",
+                                            "Kitchen", "Kitchen", "Kitchen")]
+    assert [t.text for t in repeated_numbers(texts)] == ["M0921", "M0921", "M0921", "80", "80", "80"]
+
+
 def test_corridor_rules():
     long_thin = Shape(width=50, elongation=12)
     square = Shape(width=150, elongation=1.2)

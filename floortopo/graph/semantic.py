@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import re
+from collections import Counter
 from dataclasses import dataclass
 
 import numpy as np
@@ -56,6 +57,22 @@ def stray_script(texts) -> list:
     if sum(cjk) >= CJK_SHARE * latin:
         return []
     return [t for t, n in zip(texts, cjk) if n]
+
+
+#: a room number printed this many times on one plan numbers no room
+REPEATS = 3
+
+
+def repeated_numbers(texts) -> list:
+    """The texts among ``texts`` that read as room numbers but are printed :data:`REPEATS` times or
+    more on the plan: type codes of doors and windows (Chinese CAD prints M0921 on every door 900 x
+    2100 mm, C1818 on every such window), door widths, ceiling heights. A room's number is its own."""
+    def key(t):
+        return "".join(t.text.upper().split())
+
+    numbers = [t for t in texts if text_role(t.text) == "number"]
+    counts = Counter(key(t) for t in numbers)
+    return [t for t in numbers if counts[key(t)] >= REPEATS]
 
 
 def room_texts(texts, rooms: np.ndarray, *, search: int = 4) -> dict:
