@@ -557,6 +557,24 @@ def test_classical_reads_hairline_walls_beside_heavier_strokes():
     assert score.rooms.truth == 12 and score.rooms.tp >= 7 and score.rooms.fp <= 4
 
 
+def test_auto_prefers_the_map_without_doors_to_spare():
+    """Two maps of one plan with the same spaces, all joined: the one with a door to spare for every
+    space (a network that marks doors twice, or into pockets) loses to the one with a door per
+    space, though it comes first; without the excess weight the first would stay."""
+    from floortopo.graph.plausibility import map_features
+    from floortopo.graph.topology import build_map
+    from floortopo.segment.auto import kept_candidate
+    from floortopo.synth import generate_plan
+
+    plan = generate_plan("hospital", seed=4700, index=0)
+    truth = map_features(build_map(plan.mask))
+    assert truth["doors"] <= truth["spaces"] and truth["joined"] == truth["spaces"]
+    spare = {**truth, "doors": truth["doors"] + truth["spaces"]}
+    weights = dict(isolated_weight=0.5, lumped_weight=1.0, margin=0.1)
+    assert kept_candidate([spare, truth], **weights, excess_weight=1.0) == 1
+    assert kept_candidate([spare, truth], **weights, excess_weight=0.0) == 0
+
+
 def test_auto_keeps_a_map_whose_rooms_no_door_joins_over_an_empty_one():
     """A segmenter that reads every wall but no door (each room on its own: joined 1 of about 20
     spaces, a score below zero) still beats one that sees nothing, which comes first (faint tuning

@@ -2,12 +2,18 @@
 
 Each candidate's class map goes through the graph stages (no OCR) and is scored by how well its map
 holds together: the spaces in its largest set joined by doors, less ``isolated_weight`` for each
-space cut off from that set, the whole scaled down by the share of the enclosed space that its
-largest space holds — a segmenter that misreads a drawing style leaves rooms merged into one
-(walls missed), leaking outside or cut off, or invents spaces no door reaches (hatching read as
-rooms). Within ``margin`` of the best, the earlier candidate wins; an empty map never does, unless all are. The rule was chosen on tuning
-plans only (``benchmarks/chooser.py``): classical first (it is exact on the drawings it knows),
-the isolation weight 0.5, the lumping weight 1, a margin of 0.1.
+space cut off from that set and ``excess_weight`` for each door beyond one per space, the whole
+scaled down by the share of the enclosed space that its largest space holds — a segmenter that
+misreads a drawing style leaves rooms merged into one (walls missed), leaking outside or cut off,
+invents spaces no door reaches (hatching read as rooms), or marks doors twice and doors into
+pockets, each false space then joined and counted. Within ``margin`` of the best, the earlier
+candidate wins; an empty map never does, unless all are. The rule was chosen on tuning plans only
+(``benchmarks/chooser.py``): classical first (it is exact on the drawings it knows), the isolation
+weight 0.5, the lumping weight 1, a margin of 0.1; the excess weight 1 later (2026-12-25, every
+candidate's map of 111 tuning plans: varied seeds 5000 and 6000, presets seed 9600, every fourth R3D
+train plan, a quarter of CVC-FP's training families; 0.75-1.0 and one door per space best): synthetic
+door FP 96 -> 58 of 944, doors 865 -> 871, rooms 882 -> 884 of 918 (FP 22 -> 16); R3D train rooms
+403 -> 405 of 455, doors 376 -> 369 of 440; CVC-FP unchanged.
 
 The network also runs at other sizes, since no one size reads every plan best: large scans are read
 at 1300 px a side as well as at the network's 2048, small plans at 1000 px as well as at its 800
@@ -75,6 +81,9 @@ class AutoSegmenter(Segmenter):
     lumped_weight : float
         How much a map's score loses, as a share of itself, per share of the enclosed space that its
         largest space holds.
+    excess_weight : float
+        What each door a map has beyond one per space costs its score: a network that marks a door
+        twice, or doors into pockets it reads as spaces, earns a joined space for each false one.
     pixels : str or None
         The name of the candidate whose pixels :meth:`segment` returns; None: the one whose map is kept.
     unions : tuple or None
@@ -91,12 +100,13 @@ class AutoSegmenter(Segmenter):
                    "classical's and unet's together, and keeps the map that holds together best; pixels are unet's.")
 
     def __init__(self, *, candidates: tuple = CANDIDATES, margin: float = 0.1, isolated_weight: float = 0.5,
-                 lumped_weight: float = 1.0, pixels: str | None = "unet", unions: tuple | None = None,
-                 union_margin: float = 0.5):
+                 lumped_weight: float = 1.0, excess_weight: float = 1.0, pixels: str | None = "unet",
+                 unions: tuple | None = None, union_margin: float = 0.5):
         self.candidates = candidates
         self.margin = margin
         self.isolated_weight = isolated_weight
         self.lumped_weight = lumped_weight
+        self.excess_weight = excess_weight
         self.pixels = pixels
         self.unions = unions
         self.union_margin = union_margin
@@ -108,7 +118,7 @@ class AutoSegmenter(Segmenter):
         if not isinstance(self.candidates, (list, tuple)) or not self.candidates:
             raise ConfigError(f"The 'candidates' parameter of AutoSegmenter must be a non-empty list of segmenters. "
                               f"Got {self.candidates!r} instead.")
-        for key in ("margin", "isolated_weight", "lumped_weight", "union_margin"):
+        for key in ("margin", "isolated_weight", "lumped_weight", "excess_weight", "union_margin"):
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0:
                 raise ConfigError(f"The '{key}' parameter of AutoSegmenter must be a number >= 0. Got {value!r} instead.")
@@ -158,7 +168,8 @@ class AutoSegmenter(Segmenter):
         built = self._built()
         made = {}  # map_key -> (class map, its features): candidates that make the same map make it once
         outcomes, held = [], {}  # held: outcome index -> its spaces, the best map's so far only
-        weights = dict(isolated_weight=self.isolated_weight, lumped_weight=self.lumped_weight)
+        weights = dict(isolated_weight=self.isolated_weight, lumped_weight=self.lumped_weight,
+                       excess_weight=self.excess_weight)
         hold = rgb.shape[0] * rgb.shape[1] <= HELD_PIXELS
 
         def scored(classes):
@@ -232,18 +243,20 @@ def _candidate(spec) -> tuple:
     return label, create_segmenter(name, **params)
 
 
-def kept_candidate(features, *, isolated_weight: float, lumped_weight: float, margin: float) -> int:
+def kept_candidate(features, *, isolated_weight: float, lumped_weight: float, margin: float,
+                   excess_weight: float = 0.0) -> int:
     """Which of the candidates, given as their maps' :func:`~floortopo.graph.plausibility.map_features` in
-    order of preference, auto keeps. A map's score is ``joined - isolated_weight * (spaces - joined)``,
-    less ``lumped_weight`` times the share of the enclosed space its largest space holds of that
-    score's size; a later candidate must beat the best earlier one by ``margin`` times its size. A map
-    with no space at all is kept only where every candidate's is empty: a map of rooms that no door
-    joins scores below zero, and lost to an empty one."""
+    order of preference, auto keeps. A map's score is ``joined - isolated_weight * (spaces - joined)
+    - excess_weight * max(0, doors - spaces)``, less ``lumped_weight`` times the share of the enclosed
+    space its largest space holds of that score's size; a later candidate must beat the best earlier
+    one by ``margin`` times its size. A map with no space at all is kept only where every candidate's
+    is empty: a map of rooms that no door joins scores below zero, and lost to an empty one."""
     best = None
     for k, f in enumerate(features):
         if not f["spaces"]:
             continue
         score = f["joined"] - isolated_weight * (f["spaces"] - f["joined"])
+        score -= excess_weight * max(0, f["doors"] - f["spaces"])
         score -= lumped_weight * f["largest"] * abs(score)
         if best is None or score > best[0] + margin * abs(best[0]) + 1e-9:
             best = (score, k)
