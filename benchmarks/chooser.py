@@ -2,6 +2,7 @@
 
     python benchmarks/chooser.py [--segmenters unet,classical] [--out benchmarks/results/chooser.json]
     python benchmarks/chooser.py --rules-only     # score the candidate rules on rows already written
+    python benchmarks/chooser.py --auto [--rules-only]  # every auto candidate and union: excess_weight
 
 For plans of *tuning* sets only (varied style seed 5000, hospital/residential presets seed 9600, the
 last tenth of R3D's train split, CVC-FP's training families), each segmenter's map (OCR off) is
@@ -31,7 +32,7 @@ from floortopo.graph.topology import build_map
 from floortopo.metrics import confusion, scores
 from floortopo.pipeline import Pipeline
 from floortopo.segment import create_segmenter
-from floortopo.segment.auto import kept_candidate
+from floortopo.segment.auto import UNIONS, kept_candidate, union_classes
 from floortopo.synth import generate_plan
 from floortopo.synth.styles import WALL_FAMILIES
 
@@ -178,6 +179,96 @@ def write_pixel_rules(args, names: list) -> None:
     print(text)
 
 
+def auto_tuning_plans():
+    """The plans auto's door excess weight was chosen on: varied seeds 5000 and 6000 (3 a wall
+    family), presets seed 9600 (4 each), every fourth R3D train plan, every fourth plan of CVC-FP's
+    training families."""
+    for seed in (5000, 6000):
+        for i, fam in enumerate(WALL_FAMILIES * 3):
+            plan = generate_plan("varied", seed=seed, index=i, family=fam)
+            yield f"varied-{fam}", f"{seed}-{i}", plan.image, plan.map, False
+    for style in ("hospital", "residential"):
+        for i in range(4):
+            plan = generate_plan(style, seed=9600, index=i)
+            yield style, f"{style}-{i}", plan.image, plan.map, False
+    train = R3D(DATA / "r3d", split="train")
+    for k in range(0, len(train), 4):
+        s = train[k]
+        yield "r3d-train", str(k), s.image, truth_map_from_labels(s), True
+    cvc = CVCFP(DATA / "cvc-fp", split="train")
+    for pid in [i for i in cvc.ids if style_family(i) not in VALIDATION_FAMILIES][1::4]:
+        s = cvc[cvc.ids.index(pid)]
+        yield "cvc-train", pid, s.image, s.map, True
+
+
+def auto_rows() -> list:
+    """Per plan of :func:`auto_tuning_plans`: the map of each of auto's candidates and unions (no OCR;
+    candidates that make the same class map share it), scored and described as in :func:`map_rows`."""
+    from floortopo.imageio import light_paper
+
+    built = create_segmenter("auto")._built()
+    rows = []
+    for kind, pid, image, truth, rooms_only in auto_tuning_plans():
+        rgb, made, classes = light_paper(image), {}, {}
+        for name, seg in built:
+            key = seg.map_key(rgb)
+            key = name if key is None else key
+            if key not in made:
+                made[key] = seg._checked(rgb, seg._map_segment)
+            classes[name] = made[key]
+        for a, b in UNIONS:
+            classes[f"{a} + {b}"] = union_classes(classes[a], classes[b])
+        row, seen = {"set": kind, "plan": pid, "cands": {}}, {}
+        for name, c in classes.items():
+            if id(c) not in seen:
+                topo = build_map(c)
+                s = score_maps(corridors_as_rooms(topo.map) if rooms_only else topo.map, truth)
+                seen[id(c)] = {"rooms_tp": s.rooms.tp, "rooms_fp": s.rooms.fp, "truth_rooms": s.rooms.truth,
+                               "doors_tp": s.doors.tp, "doors_fp": s.doors.fp, "truth_doors": s.doors.truth,
+                               "features": map_features(topo)}
+            row["cands"][name] = seen[id(c)]
+        rows.append(row)
+        print(kind, pid, flush=True)
+    return rows
+
+
+def auto_pick(cands: dict, auto, names: list, excess_weight: float) -> str:
+    """The map ``AutoSegmenter(excess_weight=)`` keeps among a row's candidates (``names``, in auto's
+    order) and unions, its other weights those of ``auto``."""
+    weights = dict(isolated_weight=auto.isolated_weight, lumped_weight=auto.lumped_weight, excess_weight=excess_weight)
+    k = kept_candidate([cands[n]["features"] for n in names], **weights, margin=auto.margin)
+    for a, b in UNIONS:
+        union = f"{a} + {b}"
+        if kept_candidate([cands[names[k]]["features"], cands[union]["features"]], **weights, margin=auto.union_margin):
+            return union
+    return names[k]
+
+
+def write_auto_rules(rows: list) -> None:
+    """Counts per set group for each excess weight: rooms and doors found, and false, of the truth."""
+    groups = lambda s: s if s in ("r3d-train", "cvc-train") else "synthetic"  # noqa: E731
+    lines = ["| excess_weight | " + " | ".join(f"{g} rooms (FP) | {g} doors (FP)" for g in ("synthetic", "r3d-train",
+                                                                                           "cvc-train")) + " |",
+             "|---" * 7 + "|"]
+    auto = create_segmenter("auto")
+    names = [name for name, _ in auto._built()]
+    for w in (0.0, 0.5, 0.75, 1.0, 1.5):
+        t = collections.defaultdict(collections.Counter)
+        for r in rows:
+            kept = r["cands"][auto_pick(r["cands"], auto, names, w)]
+            t[groups(r["set"])].update({k: v for k, v in kept.items() if k != "features"})
+        cells = [f"{c['rooms_tp']}/{c['truth_rooms']} ({c['rooms_fp']}) | {c['doors_tp']}/{c['truth_doors']} ({c['doors_fp']})"
+                 for c in (t[g] for g in ("synthetic", "r3d-train", "cvc-train"))]
+        lines.append(f"| {w} | " + " | ".join(cells) + " |")
+    text = ("# Auto's door excess weight on the tuning rows\n\n"
+            "Rows: `benchmarks/results/chooser_auto.json` (`python benchmarks/chooser.py --auto`: every candidate's and "
+            "union's map of each plan of `auto_tuning_plans`, OCR off). A map's score loses `excess_weight` for "
+            "each door beyond one per space (`kept_candidate`); the other weights are the shipped ones. Cells: "
+            "found / truth (false). Tuned on all of these; nothing here is held out.\n\n" + "\n".join(lines) + "\n")
+    (RESULTS / "chooser_auto.md").write_text(text)
+    print(text)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--segmenters", default="unet,classical")
@@ -185,7 +276,16 @@ def main() -> None:
     ap.add_argument("--rules-only", action="store_true", help="score the rules on the rows in --out")
     ap.add_argument("--pixels", action="store_true",
                     help="whose pixels segment() returns: rows to chooser_pixels.json, rules to chooser_pixels.md")
+    ap.add_argument("--auto", action="store_true",
+                    help="every auto candidate: rows to chooser_auto.json, its excess weights to chooser_auto.md")
     args = ap.parse_args()
+    if args.auto:
+        out = RESULTS / "chooser_auto.json"
+        rows = json.loads(out.read_text()) if args.rules_only else auto_rows()
+        if not args.rules_only:
+            out.write_text(json.dumps(rows) + "\n")
+        write_auto_rules(rows)
+        return
     if args.pixels:
         write_pixel_rules(args, args.segmenters.split(","))
         return
