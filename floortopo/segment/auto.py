@@ -9,11 +9,12 @@ invents spaces no door reaches (hatching read as rooms), or marks doors twice an
 pockets, each false space then joined and counted. Within ``margin`` of the best, the earlier
 candidate wins; an empty map never does, unless all are. The rule was chosen on tuning plans only
 (``benchmarks/chooser.py``): classical first (it is exact on the drawings it knows), the isolation
-weight 0.5, the lumping weight 1, a margin of 0.1; the excess weight 1 later (2026-12-25, every
-candidate's map of 111 tuning plans: varied seeds 5000 and 6000, presets seed 9600, every fourth R3D
-train plan, a quarter of CVC-FP's training families; 0.75-1.0 and one door per space best): synthetic
-door FP 96 -> 58 of 944, doors 865 -> 871, rooms 882 -> 884 of 918 (FP 22 -> 16); R3D train rooms
-403 -> 405 of 455, doors 376 -> 369 of 440; CVC-FP unchanged.
+weight 0.5, the lumping weight 1, a margin of 0.1; the excess weight 1 later (2026-12-25,
+``benchmarks/results/chooser_auto.md``: every candidate's map of 119 tuning plans, varied seeds 5000
+and 6000, presets seed 9600, every fourth R3D train plan, every fourth of CVC-FP's training families;
+0.75-1.0 best, and one door per space rather than 0.9 or 1.1): synthetic door FP 96 -> 58 of 944,
+doors 865 -> 871, rooms 882 -> 884 of 918 (FP 22 -> 16); R3D train rooms 403 -> 405 of 455, doors
+376 -> 369 of 440; CVC-FP's 18 unchanged.
 
 The network also runs at other sizes, since no one size reads every plan best: large scans are read
 at 1300 px a side as well as at the network's 2048, small plans at 1000 px as well as at its 800
