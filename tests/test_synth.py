@@ -10,6 +10,7 @@ from shapely.geometry import Point, Polygon, box
 from floortopo.classes import DOOR, WINDOW
 from floortopo.datasets import SyntheticPlans
 from floortopo.errors import ConfigError, UnknownComponentError
+from floortopo.evaluate import score_maps
 from floortopo.synth import generate_plan, write_plans
 
 
@@ -138,6 +139,23 @@ def test_hospital_rooms_are_big_enough_to_see():
         for space in layout.spaces:
             x0, y0, x1, y1 = space.polygon.bounds
             assert min(x1 - x0, y1 - y0) >= 30, (seed, index, space.polygon.bounds)
+
+
+def test_corridors_are_as_wide_as_a_door_whatever_the_wall():
+    """The varied style lays a hospital out at the presets' scale with the wall it will be drawn
+    with: a thick wall drawn small once left 14-30 px between the faces of a 36-70 px corridor, so
+    the corridor was a sliver no door fits (the truth mask of this plan then mapped 10 of its 17 doors)."""
+    from floortopo.graph.topology import build_map
+    from floortopo.synth import plan_rng
+    from floortopo.synth.hospital import MIN_CLEAR, hospital_layout
+
+    for wall in (6.0, 25.0, 60.0):
+        for index in range(20):
+            layout = hospital_layout(plan_rng("varied", 31, index, 0), wall=wall)
+            assert min(w for _, _, w in layout.corridors.edges) - wall >= MIN_CLEAR, (wall, index)
+    plan = generate_plan("varied", seed=4242, index=0, family="filled")
+    found = score_maps(build_map(plan.mask).map, plan.map)
+    assert found.doors.tp == found.doors.truth >= 17 and found.intersections.tp == found.intersections.truth
 
 
 def test_same_seed_same_bytes(tmp_path):

@@ -17,15 +17,23 @@ DOOR_SYMBOLS = ("swing", "swing", "swing", "swing", "double", "sliding", "bare")
 SMALL_NAMES = [["WC"], ["Store"], ["Cleaner"], ["Linen"], ["Sluice"], ["Shower"], ["Utility"]]
 
 
+#: px between a corridor's wall faces at the least, where the wall is given (the varied style): as
+#: wide as a door (30-46 px here). Its thick walls drawn at a small scale left 14-30 px of a 36-70 px
+#: corridor on a fifth of its hospital plans, narrower than the doors into it
+MIN_CLEAR = 40
+
+
 def hospital_layout(rng, *, wall: float | None = None) -> Layout:
     """A hospital floor; ``wall`` (px) replaces the sampled wall thickness (the rng draws the same)."""
     width, height = int(rng.integers(1100, 1320)), int(rng.integers(820, 960))
     margin = int(rng.integers(55, 80))
     bx0, by0, bx1, by1 = margin, margin, width - margin, height - margin - 20
     drawn = int(rng.choice([3, 4, 5])) if rng.random() < 0.3 else int(rng.integers(6, 13))
+    given = wall is not None
     wall = drawn if wall is None else wall
     shape = SHAPES[rng.integers(len(SHAPES))]
-    net = _corridor_network(rng, shape, bx0, by0, bx1, by1)
+    # the preset keeps its plans byte for byte (the bundled example, the tests' hand-checked plans)
+    net = _corridor_network(rng, shape, bx0, by0, bx1, by1, min_width=wall + MIN_CLEAR if given else 0.0)
     corridor = net.polygon()
     outer = box(bx0, by0, bx1, by1)
     spaces = [Space("corridor", corridor, "corridor")]
@@ -39,9 +47,11 @@ def hospital_layout(rng, *, wall: float | None = None) -> Layout:
     return layout
 
 
-def _corridor_network(rng, shape, bx0, by0, bx1, by1) -> CorridorNetwork:
+def _corridor_network(rng, shape, bx0, by0, bx1, by1, *, min_width: float = 0.0) -> CorridorNetwork:
+    """Corridors ``min_width`` px wide at least, wall to wall centre (the draw is made all the same,
+    so the rest of a plan's layout does not change with it)."""
     def w():
-        return int(rng.integers(18, 36)) * 2
+        return max(int(rng.integers(18, 36)) * 2, 2 * int(np.ceil(min_width / 2)))
 
     depth = int(rng.integers(150, 260))
     yc = int(rng.integers(by0 + depth, by1 - depth))
