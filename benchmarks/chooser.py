@@ -60,10 +60,10 @@ def tuning_plans(per_family: int = 3):
 
 
 def rule_pick(row: dict, order: tuple, isolated_weight: float, lumped_weight: float, margin: float) -> str:
-    """The candidate ``AutoSegmenter(candidates=order, isolated_weight=, lumped_weight=, margin=)`` keeps
-    for a row."""
+    """The candidate ``AutoSegmenter(candidates=order, isolated_weight=, lumped_weight=, margin=,
+    excess_weight=0)`` keeps for a row (these rules came before the door excess weight; see --auto)."""
     return order[kept_candidate([row[name]["features"] for name in order], isolated_weight=isolated_weight,
-                                lumped_weight=lumped_weight, margin=margin)]
+                                lumped_weight=lumped_weight, excess_weight=0.0, margin=margin)]
 
 
 def _rules_markdown(head: str, sets: list, rules: dict, cell) -> str:
@@ -236,12 +236,12 @@ def auto_pick(cands: dict, auto, names: list, excess_weight: float) -> str:
     """The map ``AutoSegmenter(excess_weight=)`` keeps among a row's candidates (``names``, in auto's
     order) and unions, its other weights those of ``auto``."""
     weights = dict(isolated_weight=auto.isolated_weight, lumped_weight=auto.lumped_weight, excess_weight=excess_weight)
-    k = kept_candidate([cands[n]["features"] for n in names], **weights, margin=auto.margin)
-    for a, b in UNIONS:
+    kept = names[kept_candidate([cands[n]["features"] for n in names], **weights, margin=auto.margin)]
+    for a, b in UNIONS:  # as AutoSegmenter._choose: each union must beat the map kept so far
         union = f"{a} + {b}"
-        if kept_candidate([cands[names[k]]["features"], cands[union]["features"]], **weights, margin=auto.union_margin):
-            return union
-    return names[k]
+        if kept_candidate([cands[kept]["features"], cands[union]["features"]], **weights, margin=auto.union_margin):
+            kept = union
+    return kept
 
 
 def write_auto_rules(rows: list) -> None:

@@ -589,8 +589,8 @@ def test_auto_keeps_a_map_whose_rooms_no_door_joins_over_an_empty_one():
     doorless = map_features(build_map(doorless_mask))
     assert doorless["spaces"] > 10 and doorless["joined"] == 1
     blind = map_features(build_map(np.zeros_like(plan.mask)))
-    assert kept_candidate([blind, doorless], isolated_weight=0.5, lumped_weight=1.0, margin=0.1) == 1
-    assert kept_candidate([blind, blind], isolated_weight=0.5, lumped_weight=1.0, margin=0.1) == 0
+    assert kept_candidate([blind, doorless], isolated_weight=0.5, lumped_weight=1.0, excess_weight=1.0, margin=0.1) == 1
+    assert kept_candidate([blind, blind], isolated_weight=0.5, lumped_weight=1.0, excess_weight=1.0, margin=0.1) == 0
     auto = AutoSegmenter(candidates=(fixed_segmenter("blind", np.zeros_like(plan.mask)),
                                      fixed_segmenter("doorless", doorless_mask)), pixels=None)
     auto.map_classes(plan.image)

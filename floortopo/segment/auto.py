@@ -244,8 +244,8 @@ def _candidate(spec) -> tuple:
     return label, create_segmenter(name, **params)
 
 
-def kept_candidate(features, *, isolated_weight: float, lumped_weight: float, margin: float,
-                   excess_weight: float = 0.0) -> int:
+def kept_candidate(features, *, isolated_weight: float, lumped_weight: float, excess_weight: float,
+                   margin: float) -> int:
     """Which of the candidates, given as their maps' :func:`~floortopo.graph.plausibility.map_features` in
     order of preference, auto keeps. A map's score is ``joined - isolated_weight * (spaces - joined)
     - excess_weight * max(0, doors - spaces)``, less ``lumped_weight`` times the share of the enclosed
