@@ -611,3 +611,39 @@ def test_auto_maps_faint_hairlines_on_room_fills_by_reading_them_darkened_and_bo
     assert pipe.segmenter.last_choice == "unet(map_darken_ink=True, map_bolder=True)"
     assert score.rooms.truth == 11 and score.rooms.tp >= 10 and score.rooms.fp <= 1, score
     assert score.doors.tp >= 9, score
+
+
+@pytest.mark.parametrize("family,index", [("filled", 1), ("outline", 3), ("grey", 0), ("hairline", 3)])
+def test_swing_arcs_on_unbroken_walls_become_doors_and_nothing_else_does(family, index):
+    """A map whose walls run on through the doors drawn as an arc on an unbroken wall line (the truth
+    mask, those doors made wall, as a network that misses them would give) gets such a door back where
+    the arc is, and no door pixel anywhere else (not at the arcs of doors marked in their gaps)."""
+    import cv2
+
+    from floortopo.imageio import light_paper
+    from floortopo.segment.swing_doors import mark_swing_doors
+
+    plan = generate_plan("varied", seed=6000, index=index, family=family)
+    online = [d for d in plan.map.nodes_of("door") if d.get("symbol") == "online"]
+    missing, hidden = plan.mask.copy(), np.zeros(plan.mask.shape, bool)
+    for d in online:
+        x, y, r = int(d["x"]), int(d["y"]), int(d["width"] * 0.7) + 2
+        part = missing[y - r:y + r, x - r:x + r]
+        hidden[y - r:y + r, x - r:x + r] |= part == 2
+        part[part == 2] = 1
+    new = (mark_swing_doors(missing, light_paper(plan.image)) == 2) & (missing != 2)
+    back = [d for d in online if new[int(d["y"]) - 3:int(d["y"]) + 4, int(d["x"]) - 3:int(d["x"]) + 4].any()]
+    assert online and back
+    near_hidden = cv2.dilate(hidden.astype(np.uint8), np.ones((9, 9), np.uint8)).astype(bool)
+    assert not (new & ~near_hidden).any()
+
+
+def test_swing_doors_leave_a_map_without_doors_alone_and_refuse_a_plan_of_another_size():
+    from floortopo.errors import InvalidImageError
+    from floortopo.segment.swing_doors import mark_swing_doors
+
+    plan = generate_plan("varied", seed=6000, index=1, family="filled")
+    walls_only = np.where(plan.mask == 2, 1, plan.mask).astype(np.uint8)
+    assert mark_swing_doors(walls_only, plan.image) is walls_only  # nothing to size a door by
+    with pytest.raises(InvalidImageError, match="class map"):
+        mark_swing_doors(plan.mask, plan.image[:-1])

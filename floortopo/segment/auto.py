@@ -36,6 +36,13 @@ the synthetic 36 rooms 96.0 -> 97.3 %, doors 95.4 -> 96.8 %, door FP 4.7 -> 4.0 
 R3D train's 58 rooms 86.6 -> 87.5 %, doors 84.8 -> 85.9 %, FP 8.1 / 13.3 -> 9.2 / 14.1 % (kept on 4);
 CVC-FP's first 12 unchanged (kept on none).
 
+The kept map then has the doors drawn as a swing arc on an unbroken wall line marked
+(:func:`~floortopo.segment.swing_doors.mark_swing_doors`), which the network often reads as wall. On
+tuning plans (varied seed 6000, 8 plans each of the filled, grey, hatched and outline families, OCR off)
+doors 502 -> 508 of 533 with no false door more; R3D train (90 plans) 1 false door more of 135, CVC-FP's
+training families (29 plans) unchanged; held out (``door_looks.md``): varied seed 777's 30 plans
+unchanged (online doors 29 of 37 both), R3D test 1 false door more of 82.
+
 Pixels (``segment``) are another matter: on every tuning set the network's pixels beat classical's,
 at the 512 protocol and at native size, even on plans where classical's map is the better one (a
 map needs the walls closed, a pixel score rewards their exact extent; ``chooser_pixels.md``). So
@@ -49,6 +56,7 @@ import numpy as np
 from ..errors import ConfigError
 from ..graph.topology import GraphOptions, build_map, read_spaces
 from .base import Segmenter
+from .swing_doors import mark_swing_doors
 
 
 #: classical first (exact on the drawings it knows), then unet at its own map size, unet with large
@@ -64,7 +72,8 @@ UNIONS = (("classical", "unet(map_max_side=1300)"),)
 #: the kept map's spaces are held for the pipeline's builds (see AutoSegmenter.chosen_spaces) on plans of
 #: at most this many pixels: a 1 MP plan's map then costs one reading of its spaces fewer (0.1 s of 3.5);
 #: on a 42 MP scan it saved 4 s of 118 but raised the peak by 0.3 GB, which a 65 MP sheet (3.9 GB peak)
-#: cannot spare under the 4 GB bound
+#: cannot spare under the 4 GB bound; nor are the kept map's swing arcs on unbroken walls looked for
+#: there (mark_swing_doors labels the plan's strokes, 4 bytes a pixel more; not measured on such a sheet)
 HELD_PIXELS = 16_000_000
 
 
@@ -200,6 +209,10 @@ class AutoSegmenter(Segmenter):
                 k, held = len(outcomes) - 1, {len(outcomes) - 1: spaces}
         self.last_choice = " + ".join(parts[k])
         classes = outcomes[k][0]
+        # doors drawn as an arc on an unbroken wall line (not on sheets over HELD_PIXELS: see there)
+        swung = mark_swing_doors(classes, rgb) if hold else classes
+        if swung is not classes:
+            classes, held = swung, {}  # its spaces are read again
         self._chosen = (classes.copy(), next(iter(held.values()))) if hold and held else None
         return tuple(parts[k]), classes
 
