@@ -37,11 +37,12 @@ R3D train's 58 rooms 86.6 -> 87.5 %, doors 84.8 -> 85.9 %, FP 8.1 / 13.3 -> 9.2 
 CVC-FP's first 12 unchanged (kept on none).
 
 The kept map then has the doors drawn as a swing arc on an unbroken wall line marked
-(:func:`~floortopo.segment.swing_doors.mark_swing_doors`), which the network often reads as wall. On
-tuning plans (varied seed 6000, 8 plans each of the filled, grey, hatched and outline families, OCR off)
-doors 502 -> 508 of 533 with no false door more; R3D train (90 plans) 1 false door more of 135, CVC-FP's
-training families (29 plans) unchanged; held out (``door_looks.md``): varied seed 777's 30 plans
-unchanged (online doors 29 of 37 both), R3D test 1 false door more of 82.
+(:func:`~floortopo.segment.swing_doors.mark_swing_doors`), which the network often reads as wall.
+Chosen on tuning plans (varied seed 6000, 8 plans of each wall family, OCR off): doors 974 -> 988 of
+1036, false doors 28 -> 27; on their truth masks with those doors made wall, 17 of 21 come back (filled,
+outline, hairline and grey plans 0-3). R3D train (90 plans) 1 false door more of 135, CVC-FP's training
+families (29 plans) unchanged. Held out (measured once): varied seed 777's first 30 plans
+(``door_looks.md``) and R3D test and CVC-FP validation's maps unchanged.
 
 Pixels (``segment``) are another matter: on every tuning set the network's pixels beat classical's,
 at the 512 protocol and at native size, even on plans where classical's map is the better one (a

@@ -100,7 +100,11 @@ def _wall_at_left(comp, wall, t, l, b, r_, radius):
         return None
     if wall[t - 6:t, l:r_].any(0).mean() > 0.5:  # the leaf's side is open
         return None
-    ys, xs = np.nonzero(comp[t:b, l:r_])
+    # the hinge lies on the wall's face, a few px left of the box (strokes that near a wall were dropped)
+    face = next(g for g in range(1, 7) if wall[t:b, l - g].mean() >= 0.5 or g == 6)
+    h = l - face + 1
+    radius = float(max(r_ - h, b - t))
+    ys, xs = np.nonzero(comp[t:b, h:r_])
     d = np.hypot(xs, ys)
     tol = TOLERANCE + 0.04 * radius
     on_arc = np.abs(d - radius) <= tol
@@ -110,11 +114,12 @@ def _wall_at_left(comp, wall, t, l, b, r_, radius):
     import cv2
 
     k = 2 * int(TOLERANCE) + 1
-    near = cv2.dilate(comp[t:b, l:r_].astype(np.uint8), np.ones((k, k), np.uint8)).astype(bool)
+    near = cv2.dilate(comp[t:b, h:r_].astype(np.uint8), np.ones((k, k), np.uint8)).astype(bool)
     a = np.radians(np.arange(0, 91, 3))
-    py = np.clip(np.round(radius * np.sin(a)).astype(int), 0, near.shape[0] - 1)
-    px = np.clip(np.round(radius * np.cos(a)).astype(int), 0, near.shape[1] - 1)
-    if near[py, px].mean() < ARC_COVER:
+    py = np.minimum(np.round(radius * np.sin(a)).astype(int), near.shape[0] - 1)
+    px = np.minimum(np.round(radius * np.cos(a)).astype(int), near.shape[1] - 1)
+    kept = px >= face  # the arc's end at the wall was dropped with the strokes near it
+    if near[py[kept], px[kept]].mean() < ARC_COVER:
         return None
     mark = np.zeros_like(wall)
     for row in range(t, b):  # each row's run of wall next to the box (the wall face lies a few px off)
