@@ -2,11 +2,13 @@
 and only the leaf and its arc say where it is): a class map whose walls run on through such a door
 gets the door marked where the arc's quarter circle meets the wall.
 
-A stroke is taken for a door's swing when, off the walls, it is a quarter circle (a leaf along one
-edge may come with it) centred at a corner of its box, the box's side through that corner runs along a
-wall and the side across the wall, where the leaf stands open, has none (a shower tray in a room's
-corner has a wall on both sides), as wide as the plan's doors already marked and no door marked
-already beside it (the arc of a door drawn in a gap)."""
+A stroke is taken for a door's swing when, off the walls, it is a quarter circle (with or without the
+open leaf) centred on a wall's face at a corner of its box; the wall runs along the box's side through
+that corner, the side across the wall, where the leaf stands open, has none (a shower tray in a room's
+corner has a wall on both sides), no leaf lies along the wall, and no wall's end lies at the leaf's tip
+(that is a door drawn in a gap across the leaf's side: its arc is the same quarter circle). It must be
+as wide as the plan's doors marked already, and no door be marked beside it (the arc of a door drawn
+in its gap). Chosen on tuning plans only: see :mod:`~floortopo.segment.auto`."""
 
 from __future__ import annotations
 
@@ -110,6 +112,14 @@ def _wall_at_left(comp, wall, t, l, b, r_, radius):
     on_arc = np.abs(d - radius) <= tol
     leaf = ys <= tol
     if (on_arc & ~leaf).sum() < ARC_SHARE * max(1, (~leaf).sum()):
+        return None
+    if len(np.unique(ys[xs <= face + tol])) > 0.4 * radius:  # a leaf stands across the wall, not along it
+        return None
+    # the leaf's tip swings out into the room: a wall's end there is the far jamb of a door drawn in a
+    # gap across the leaf's side (its arc is the same quarter circle)
+    reach = int(tol) + 6
+    tip_x = int(h + radius)
+    if wall[max(0, t - reach):t + reach, max(0, tip_x - reach):tip_x + reach].any():
         return None
     import cv2
 
