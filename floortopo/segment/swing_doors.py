@@ -59,7 +59,7 @@ def mark_swing_doors(classes: np.ndarray, rgb: np.ndarray) -> np.ndarray:
     out = classes
     for i in candidates[candidates > 0]:
         span = _door_span(labels, walls, stats[i], i)
-        if span is None or _door_beside(door_stats, span[0], typical):
+        if span is None or _door_beside(door_stats, stats[i], typical):
             continue
         if out is classes:
             out = classes.copy()
@@ -142,13 +142,13 @@ def _wall_at_left(comp, wall, t, l, b, r_, radius):
     return mark if mark.any() else None
 
 
-def _door_beside(door_stats, hinge, typical) -> bool:
-    """Whether a door marked already (not a sliver) lies within a door's width of the hinge: the arc is
-    that door's, drawn in its gap."""
-    hx, hy = hinge
-    reach = 1.2 * typical
+def _door_beside(door_stats, stroke, typical) -> bool:
+    """Whether a door marked already (not a sliver) touches the stroke's box: the arc is that door's,
+    drawn in its gap (a door marked beside the box, as at a corridor's corner, is another door)."""
+    sx, sy, sw, sh, _ = stroke
+    e = 6
     x, y, w, h, area = door_stats.T
-    near = (x < hx + reach) & (x + w > hx - reach) & (y < hy + reach) & (y + h > hy - reach)
+    near = (x < sx + sw + e) & (x + w > sx - e) & (y < sy + sh + e) & (y + h > sy - e)
     return bool((near & (area >= 0.15 * typical * typical)).any())
 
 
