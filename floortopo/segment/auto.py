@@ -38,10 +38,10 @@ CVC-FP's first 12 unchanged (kept on none).
 
 The kept map then has the doors drawn as a swing arc on an unbroken wall line marked
 (:func:`~floortopo.segment.swing_doors.mark_swing_doors`), which the network often reads as wall.
-Chosen on tuning plans (varied seed 6000, 8 plans of each wall family, OCR off): doors 974 -> 991 of
+Chosen on tuning plans (varied seed 6000, 8 plans of each wall family, OCR off): doors 974 -> 989 of
 1036, false doors 28 -> 27; on their truth masks with those doors made wall, 20 of 21 come back (filled,
 outline, hairline and grey plans 0-3); hospital presets seeds 8000 and 9600 (20 plans) unchanged once the
-arcs of doors drawn in a gap were told apart; R3D train (90 plans) 1 false door more of 135, CVC-FP's
+arcs of doors drawn in a gap were told apart; real-dev's cubi3 keeps its balcony (a door marked thin); R3D train (90 plans) 1 false door more of 135, CVC-FP's
 training families (29 plans) unchanged. Held out (measured once): ``topology.md``'s seed 777 rows
 grey doors 93.3 -> 97.3 %, outline 92.7 -> 95.1 %, faint 80.0 -> 83.6 %, every other row (hospital, R3D
 test, CVC-FP validation) the same; ``door_looks.md``'s 30 seed 777 plans online doors 29 -> 30 of 37.

@@ -4,11 +4,12 @@ gets the door marked where the arc's quarter circle meets the wall.
 
 A stroke is taken for a door's swing when, off the walls, it is a quarter circle (with or without the
 open leaf) centred on a wall's face at a corner of its box; the wall runs along the box's side through
-that corner, the side across the wall, where the leaf stands open, has none (a shower tray in a room's
-corner has a wall on both sides), no leaf lies along the wall, and no wall's end lies at the leaf's tip
-(that is a door drawn in a gap across the leaf's side: its arc is the same quarter circle). It must be
-as wide as the plan's doors marked already, and no door be marked beside it (the arc of a door drawn
-in its gap). Chosen on tuning plans only: see :mod:`~floortopo.segment.auto`."""
+that corner and on through the whole swing (not only at the jambs of a door marked thin already, as on
+real-dev's cubi3 balcony), the side across the wall, where the leaf stands open, has none (a shower
+tray in a room's corner has a wall on both sides), no leaf lies along the wall, and no wall's end lies
+at the leaf's tip (that is a door drawn in a gap across the leaf's side: its arc is the same quarter
+circle). It must be as wide as the plan's doors marked already, and no door be marked beside it (the
+arc of a door drawn in its gap). Chosen on tuning plans only: see :mod:`~floortopo.segment.auto`."""
 
 from __future__ import annotations
 
@@ -38,9 +39,10 @@ def mark_swing_doors(classes: np.ndarray, rgb: np.ndarray) -> np.ndarray:
 
     from ..imageio import flattened
 
-    if classes.ndim != 2 or rgb.shape[:2] != classes.shape or rgb.ndim != 3 or rgb.dtype != np.uint8:
+    if not isinstance(classes, np.ndarray) or not isinstance(rgb, np.ndarray) or classes.ndim != 2 \
+            or rgb.ndim != 3 or rgb.shape[:2] != classes.shape or rgb.dtype != np.uint8:
         raise InvalidImageError(f"mark_swing_doors expects an (H, W) class map and the (H, W, 3) uint8 plan it "
-                                f"came from; got {classes.shape} and {rgb.dtype} {rgb.shape}")
+                                f"came from; got {np.shape(classes)} and {getattr(rgb, 'dtype', type(rgb).__name__)} {np.shape(rgb)}")
     door = (classes == 2).astype(np.uint8)
     door_stats = cv2.connectedComponentsWithStats(door, connectivity=8)[2][1:]  # (labels not kept: memory)
     lengths = door_stats[:, 2:4].max(1)[door_stats[:, 4] >= 4]
@@ -51,7 +53,7 @@ def mark_swing_doors(classes: np.ndarray, rgb: np.ndarray) -> np.ndarray:
     walls = classes == 1
     near_wall = cv2.dilate(walls.astype(np.uint8), np.ones((5, 5), np.uint8)).astype(bool)
     strokes = (flattened(rgb) < STROKE_LEVEL) & ~near_wall & (classes != 2)
-    n, labels, stats, _ = cv2.connectedComponentsWithStats(strokes.astype(np.uint8), connectivity=8)
+    _, labels, stats, _ = cv2.connectedComponentsWithStats(strokes.astype(np.uint8), connectivity=8)
     side, short = stats[:, 2:4].max(1), stats[:, 2:4].min(1)
     # a quarter circle's box is square-ish, as wide as a door, and mostly empty
     candidates = np.nonzero((side >= lo) & (side <= hi) & (short >= 0.6 * side) &
@@ -63,13 +65,13 @@ def mark_swing_doors(classes: np.ndarray, rgb: np.ndarray) -> np.ndarray:
             continue
         if out is classes:
             out = classes.copy()
-        region = out[span[1]]
-        region[span[2]] = 2
+        window, mark = span
+        out[window][mark] = 2
     return out
 
 
 def _door_span(labels, walls, stat, label):
-    """For one stroke: ((hinge x, y), window slices, mask of the wall pixels to mark there) where it is a
+    """For one stroke: (window slices, mask of the wall pixels to mark there) where it is a
     swing arc on a wall, else None. Each of the box's corners is tried as the hinge with each of its
     two sides as the wall, by turning the window so that the wall lies left and the hinge top left."""
     x, y, bw, bh, _ = stat
@@ -85,10 +87,7 @@ def _door_span(labels, walls, stat, label):
             c, wl, (t, l, b, rr) = _turned(comp, k, flip), _turned(wall, k, flip), _turned_box(box, comp.shape, k, flip)
             mark = _wall_at_left(c, wl, t, l, b, rr, r)
             if mark is not None:
-                hinge = np.zeros_like(mark)
-                hinge[min(t, mark.shape[0] - 1), min(l, mark.shape[1] - 1)] = True
-                hy, hx = np.argwhere(_unturned(hinge, k, flip))[0]
-                return (x0 + int(hx), y0 + int(hy)), window, _unturned(mark, k, flip)
+                return window, _unturned(mark, k, flip)
     return None
 
 
@@ -139,7 +138,8 @@ def _wall_at_left(comp, wall, t, l, b, r_, radius):
         while col >= 0 and wall[row, col]:
             mark[row, col] = True
             col -= 1
-    return mark if mark.any() else None
+    # the wall runs on through the whole swing (not only the jambs of a door marked thin already)
+    return mark if mark[t:b].any(1).mean() >= 0.8 else None
 
 
 def _door_beside(door_stats, stroke, typical) -> bool:
