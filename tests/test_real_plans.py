@@ -201,3 +201,21 @@ def test_a_label_a_tile_edge_cuts_is_read_whole_from_the_next_tile(data_dir):
     plans = CVCFP(data_dir / "cvc-fp", split="train", with_maps=False)
     crop = plans[plans.ids.index("Ib_CT0601_sommaire")].image[1800:1940, 1000:1400]
     assert [b.text for b in create_ocr("rapidocr", tile=260, overlap=120).read(crop)] == ["SEJOUR", "31,48 m²"]
+
+
+def test_a_door_drawn_as_a_swing_on_an_unbroken_wall_joins_its_room(data_dir, default_pipeline):
+    """real-dev's cubi3 (a CubiCasa-style scan): the washroom ``sk``'s door is drawn as a quarter circle
+    on the wall line, which the network reads as wall, so the washroom had no door. Auto finds the arc
+    in the ink (``floortopo.segment.swing_doors``): a door within a few px of the one counted by hand,
+    (347, 141), joins the washroom to the hall; and the balcony's door, marked thin by the network, is
+    left as it is (marking its jambs joined the balcony to the hall). Points placed by hand; the plan
+    prompted the balcony rule: a regression test."""
+    result = default_pipeline.run(data_dir / "real-dev" / "cubicasa-style" / "cubi3.png")
+    points = {"sk": (322, 110), "balcony": (62, 187), "hall": (206, 187)}
+    spaces = {name: int(result.rooms[y, x]) for name, (x, y) in points.items()}
+    assert 0 not in spaces.values() and len(set(spaces.values())) == len(points), spaces
+    node_of = {int(result.rooms[int(n["y"]), int(n["x"])]): n["id"] for n in result.map.nodes
+               if n["kind"] in ("room", "corridor") and result.rooms[int(n["y"]), int(n["x"])]}
+    washroom, hall = node_of[spaces["sk"]], node_of[spaces["hall"]]
+    assert any(abs(d["x"] - 347) < 12 and abs(d["y"] - 141) < 12 and set(d["rooms"]) == {washroom, hall}
+               for d in result.map.nodes_of("door"))
