@@ -638,12 +638,36 @@ def test_swing_arcs_on_unbroken_walls_become_doors_and_nothing_else_does(family,
     assert not (new & ~near_hidden).any()
 
 
-def test_swing_doors_leave_a_map_without_doors_alone_and_refuse_a_plan_of_another_size():
+def test_swing_doors_refuse_a_plan_of_another_size_and_leave_a_map_without_arcs_as_it_is():
     from floortopo.errors import InvalidImageError
     from floortopo.segment.swing_doors import mark_swing_doors
 
     plan = generate_plan("varied", seed=6000, index=1, family="filled")
-    walls_only = np.where(plan.mask == 2, 1, plan.mask).astype(np.uint8)
-    assert mark_swing_doors(walls_only, plan.image) is walls_only  # nothing to size a door by
     with pytest.raises(InvalidImageError, match="class map"):
         mark_swing_doors(plan.mask, plan.image[:-1])
+    with pytest.raises(InvalidImageError, match="class map"):
+        mark_swing_doors(plan.mask.tolist(), plan.image)
+    blank = np.full_like(plan.image, 255)  # no ink: no arc to find
+    assert mark_swing_doors(plan.mask, blank) is plan.mask
+
+
+@pytest.mark.parametrize("family,index", [("grey", 1), ("filled", 7)])
+def test_swing_arcs_become_doors_on_a_map_with_no_door_marked_at_all(family, index):
+    """A network that marks no door at all (the truth mask, every door made wall) leaves nothing to size
+    doors by: arcs up to a tenth of the plan's side count then, and the doors drawn on the wall line
+    come back, each mark at one of the plan's doors (arcs of doors drawn in gaps, made wall here, too)."""
+    import cv2
+
+    from floortopo.imageio import light_paper
+    from floortopo.segment.swing_doors import mark_swing_doors
+
+    plan = generate_plan("varied", seed=6000, index=index, family=family)
+    no_doors = np.where(plan.mask == 2, 1, plan.mask).astype(np.uint8)
+    new = mark_swing_doors(no_doors, light_paper(plan.image)) == 2
+    doors = plan.map.nodes_of("door")
+    online = [d for d in doors if d.get("symbol") == "online"]
+    back = [d for d in online if new[int(d["y"]) - 4:int(d["y"]) + 5, int(d["x"]) - 4:int(d["x"]) + 5].any()]
+    assert online and len(back) >= len(online) / 2
+    count, _, _, centres = cv2.connectedComponentsWithStats(new.astype(np.uint8))
+    assert all(any(abs(cx - d["x"]) < d["width"] and abs(cy - d["y"]) < d["width"] for d in doors)
+               for cx, cy in centres[1:count])

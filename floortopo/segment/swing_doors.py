@@ -29,12 +29,17 @@ MIN_RADIUS = 24
 TOLERANCE = 3.0
 ARC_SHARE = 0.65
 ARC_COVER = 0.9
+#: where no door is marked to size them by, arcs up to this fraction of the plan's shorter side count
+NO_DOORS_SIDE = 10
 
 
 def mark_swing_doors(classes: np.ndarray, rgb: np.ndarray) -> np.ndarray:
     """``classes`` (0 background, 1 wall, 2 door, 3 window) with the doors of ``rgb``'s swing arcs that
     lie on unbroken walls marked (a copy; ``classes`` itself where there are none). Doors are sized by
-    those marked already: a map without any is returned as it is."""
+    those marked already; where none is, any arc from :data:`MIN_RADIUS` to a :data:`NO_DOORS_SIDE`-th
+    of the plan's shorter side counts (varied seed 6000's 64 truth masks with every door made wall: 313
+    of 321 marks at a door, 131 of 169 doors drawn on the wall line back; R3D train's 90 auto maps so:
+    11 of 22, CVC-FP's 29: 13 of 16)."""
     import cv2
 
     from ..imageio import flattened
@@ -46,10 +51,12 @@ def mark_swing_doors(classes: np.ndarray, rgb: np.ndarray) -> np.ndarray:
     door = (classes == 2).astype(np.uint8)
     door_stats = cv2.connectedComponentsWithStats(door, connectivity=8)[2][1:]  # (labels not kept: memory)
     lengths = door_stats[:, 2:4].max(1)[door_stats[:, 4] >= 4]
-    if not len(lengths):
-        return classes
-    typical = float(np.median(lengths))
-    lo, hi = max(RADIUS_RANGE[0] * typical, MIN_RADIUS), RADIUS_RANGE[1] * typical
+    if len(lengths):
+        typical = float(np.median(lengths))
+        lo, hi = max(RADIUS_RANGE[0] * typical, MIN_RADIUS), RADIUS_RANGE[1] * typical
+    else:  # no door marked at all (every door drawn on the wall line): any arc a door could be
+        typical = 0.0
+        lo, hi = MIN_RADIUS, min(classes.shape) / NO_DOORS_SIDE
     walls = classes == 1
     near_wall = cv2.dilate(walls.astype(np.uint8), np.ones((5, 5), np.uint8)).astype(bool)
     strokes = (flattened(rgb) < STROKE_LEVEL) & ~near_wall & (classes != 2)
