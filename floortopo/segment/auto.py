@@ -41,10 +41,11 @@ The kept map then has the doors drawn as a swing arc on an unbroken wall line ma
 Chosen on tuning plans (varied seed 6000, 8 plans of each wall family, OCR off): doors 974 -> 989 of
 1036, false doors 28 -> 27; on their truth masks with those doors made wall, 20 of 21 come back (filled,
 outline, hairline and grey plans 0-3); hospital presets seeds 8000 and 9600 (20 plans) unchanged once the
-arcs of doors drawn in a gap were told apart; real-dev's cubi3 keeps its balcony (a door marked thin); R3D train (90 plans) 1 false door more of 135, CVC-FP's
-training families (29 plans) unchanged. Held out (measured once): ``topology.md``'s seed 777 rows
-grey doors 93.3 -> 97.3 %, outline 92.7 -> 95.1 %, faint 80.0 -> 83.6 %, every other row (hospital, R3D
-test, CVC-FP validation) the same; ``door_looks.md``'s 30 seed 777 plans online doors 29 -> 30 of 37.
+arcs of doors drawn in a gap were told apart; real-dev's cubi3 keeps its balcony (a door marked thin);
+R3D train (90 plans) 1 false door more of 135, CVC-FP's training families (29 plans) unchanged. Held
+out (measured once): ``topology.md``'s seed 777 rows grey doors 93.3 -> 97.3 %, outline 92.7 -> 95.1 %,
+faint 80.0 -> 83.6 %, every other row (hospital, R3D test, CVC-FP validation) the same;
+``door_looks.md``'s 30 seed 777 plans online doors 29 -> 30 of 37.
 
 Pixels (``segment``) are another matter: on every tuning set the network's pixels beat classical's,
 at the 512 protocol and at native size, even on plans where classical's map is the better one (a
@@ -134,7 +135,8 @@ class AutoSegmenter(Segmenter):
         for key in ("margin", "isolated_weight", "lumped_weight", "excess_weight", "union_margin"):
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0:
-                raise ConfigError(f"The '{key}' parameter of AutoSegmenter must be a number >= 0. Got {value!r} instead.")
+                raise ConfigError(f"The '{key}' parameter of AutoSegmenter must be a number >= 0. "
+                                  f"Got {value!r} instead.")
         if self._segmenters is None:
             self._segmenters = [_candidate(c) for c in self.candidates]
             for i, (_, seg) in enumerate(self._segmenters):  # one network in memory for several candidates

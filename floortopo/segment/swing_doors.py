@@ -46,8 +46,9 @@ def mark_swing_doors(classes: np.ndarray, rgb: np.ndarray) -> np.ndarray:
 
     if not isinstance(classes, np.ndarray) or not isinstance(rgb, np.ndarray) or classes.ndim != 2 \
             or rgb.ndim != 3 or rgb.shape[:2] != classes.shape or rgb.dtype != np.uint8:
+        got = f"{np.shape(classes)} and {getattr(rgb, 'dtype', type(rgb).__name__)} {np.shape(rgb)}"
         raise InvalidImageError(f"mark_swing_doors expects an (H, W) class map and the (H, W, 3) uint8 plan it "
-                                f"came from; got {np.shape(classes)} and {getattr(rgb, 'dtype', type(rgb).__name__)} {np.shape(rgb)}")
+                                f"came from; got {got}")
     door = (classes == 2).astype(np.uint8)
     door_stats = cv2.connectedComponentsWithStats(door, connectivity=8)[2][1:]  # (labels not kept: memory)
     lengths = door_stats[:, 2:4].max(1)[door_stats[:, 4] >= 4]
@@ -91,8 +92,8 @@ def _door_span(labels, walls, stat, label):
     box = (y - y0, x - x0, y - y0 + bh, x - x0 + bw)  # top, left, bottom, right in the window
     for k in range(4):
         for flip in (False, True):
-            c, wl, (t, l, b, rr) = _turned(comp, k, flip), _turned(wall, k, flip), _turned_box(box, comp.shape, k, flip)
-            mark = _wall_at_left(c, wl, t, l, b, rr, r)
+            t, l, b, rr = _turned_box(box, comp.shape, k, flip)
+            mark = _wall_at_left(_turned(comp, k, flip), _turned(wall, k, flip), t, l, b, rr, r)
             if mark is not None:
                 return window, _unturned(mark, k, flip)
     return None
@@ -101,6 +102,8 @@ def _door_span(labels, walls, stat, label):
 def _wall_at_left(comp, wall, t, l, b, r_, radius):
     """In a window turned so the wall would lie left of the box (rows t..b, columns l..r_) and the hinge
     at its top left: the mask of wall pixels to mark, or None where this is no swing arc on a wall."""
+    import cv2
+
     if b - t < 0.6 * radius or l < 6 or t < 6:
         return None
     rows = wall[t:b, l - 6:l].any(1)
@@ -127,8 +130,6 @@ def _wall_at_left(comp, wall, t, l, b, r_, radius):
     tip_x = int(h + radius)
     if wall[max(0, t - reach):t + reach, max(0, tip_x - reach):tip_x + reach].any():
         return None
-    import cv2
-
     k = 2 * int(TOLERANCE) + 1
     near = cv2.dilate(comp[t:b, h:r_].astype(np.uint8), np.ones((k, k), np.uint8)).astype(bool)
     a = np.radians(np.arange(0, 91, 3))
